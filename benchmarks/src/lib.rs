@@ -1,0 +1,20 @@
+//! Shared fixtures for the benchmarks: deterministic deformed element states.
+use ancf_element::{GaussOrder, PlateSection, PlateSettings, PlateTerms, ThinPlate, Vec3};
+
+/// A 10 mm × 5 mm PET element on a 60° parallelogram reference and a large deformed state
+/// (rotation plus a few percent strain), in N-mm-s-t units.
+pub fn deformed_plate(order: GaussOrder) -> (ThinPlate, [Vec3; 12]) {
+    let section = PlateSection::new(7090.0, 0.187, 0.127, 1.384e-9).expect("valid section");
+    let g = 60f64.to_radians();
+    let reference = ThinPlate::affine_reference(10.0, 5.0, Vec3::zeros(), Vec3::x(), Vec3::new(g.cos(), g.sin(), 0.0));
+    let settings = PlateSettings { terms: PlateTerms::default(), quadrature: order };
+    let plate = ThinPlate::new(10.0, 5.0, &reference, section, settings).expect("valid element");
+    let rot = nalgebra::Rotation3::from_euler_angles(0.4, -0.7, 1.1);
+    let mut e = reference;
+    for (k, v) in e.iter_mut().enumerate() {
+        let bump = Vec3::new((k as f64 * 0.37).sin(), (k as f64 * 0.91).cos(), (k as f64 * 0.13).sin());
+        let scale = if k % 3 == 0 { 0.3 } else { 0.03 };
+        *v = rot * (*v + scale * bump);
+    }
+    (plate, e)
+}
