@@ -1,0 +1,172 @@
+//! Connectors: anything that adds a generalized force on a few unknowns (TSDAs, applied moments,
+//! a user's own spring or contact law).
+//!
+//! A connector is shaped like an element: it names the unknowns it touches ([`SlotRef`]s, with
+//! coefficients) and, from the gathered local coordinates and velocities, returns the generalized
+//! force `Q` and, on request, the tangents `K = −∂Q/∂e` and `C = −∂Q/∂ė` as dense row-major
+//! `(3n)×(3n)` matrices into caller-owned buffers.
+
+use crate::dof::SlotRef;
+use ancf_element::Vec3;
+use tsda::{CreaseState, CreaseTsda, LinearSpringDamper, MomentLaw, TsdaError};
+
+/// Output buffers handed to [`Connector::evaluate`]; all are overwritten.
+pub struct ConnectorOutput<'a> {
+    /// Generalized force `Q` on each local slot.
+    pub force: &'a mut [Vec3],
+    /// `K = −∂Q/∂e`, `(3n)²` row-major, when requested.
+    pub stiffness: Option<&'a mut [f64]>,
+    /// `C = −∂Q/∂ė`, `(3n)²` row-major, when requested.
+    pub damping: Option<&'a mut [f64]>,
+}
+
+/// Energy bookkeeping of a connector at one instant (for the energy balance).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ConnectorEnergy {
+    /// Stored potential energy (0 if the law has none).
+    pub potential: f64,
+    /// Power dissipated (≥ 0 for a passive damper).
+    pub dissipated_power: f64,
+    /// Power delivered to the structure by actuators or applied loads that have no potential.
+    pub actuator_power: f64,
+}
+
+/// Error of a connector evaluation (e.g. an undefined fold angle).
+#[derive(Debug, thiserror::Error, Clone, PartialEq)]
+#[error("{0}")]
+pub struct ConnectorError(pub String);
+
+impl From<TsdaError> for ConnectorError {
+    fn from(e: TsdaError) -> Self {
+        ConnectorError(e.to_string())
+    }
+}
+
+/// A force contribution on a few unknowns.
+///
+/// # Example: a linear spring pulling one node towards a fixed point
+/// ```
+/// use ancf_assembly::{Connector, ConnectorEnergy, ConnectorError, ConnectorOutput, SlotRef};
+/// use ancf_element::Vec3;
+/// struct Tether { slots: [SlotRef; 1], anchor: Vec3, stiffness: f64 }
+/// impl Connector for Tether {
+///     fn slots(&self) -> &[SlotRef] { &self.slots }
+///     fn evaluate(&self, e: &[Vec3], _v: &[Vec3], _t: f64, out: ConnectorOutput<'_>)
+///         -> Result<ConnectorEnergy, ConnectorError> {
+///         let d = e[0] - self.anchor;
+///         out.force[0] = -self.stiffness * d;
+///         if let Some(k) = out.stiffness {
+///             k.fill(0.0);
+///             for i in 0..3 { k[4 * i] = self.stiffness; }
+///         }
+///         if let Some(c) = out.damping { c.fill(0.0); }
+///         Ok(ConnectorEnergy { potential: 0.5 * self.stiffness * d.norm_squared(), ..Default::default() })
+///     }
+/// }
+/// let tether = Tether { slots: [SlotRef::plain(0)], anchor: Vec3::zeros(), stiffness: 2.0 };
+/// let mut f = [Vec3::zeros()];
+/// let out = ConnectorOutput { force: &mut f, stiffness: None, damping: None };
+/// tether.evaluate(&[Vec3::new(1.0, 0.0, 0.0)], &[Vec3::zeros()], 0.0, out).unwrap();
+/// assert_eq!(f[0].x, -2.0);
+/// ```
+pub trait Connector: Send + Sync {
+    /// The unknowns it touches: local slot `i` is `coeff_i · q[gvec_i]`.
+    fn slots(&self) -> &[SlotRef];
+
+    /// Generalized force and (optionally) tangents at local coordinates `e`, velocities `v`, time `t`.
+    fn evaluate(
+        &self,
+        e: &[Vec3],
+        v: &[Vec3],
+        t: f64,
+        out: ConnectorOutput<'_>,
+    ) -> Result<ConnectorEnergy, ConnectorError>;
+
+    /// The fold angle this connector measures, if it is a crease connector.
+    fn fold_angle(&self, _e: &[Vec3]) -> Option<f64> {
+        None
+    }
+}
+
+/// Crease TSDA at one crease node (seed Eqs. 10, 15–17 with the signed fold angle of the `tsda`
+/// crate): local slots `(crease tangent r_x, transverse y_a, transverse y_b)`.
+pub struct CreaseConnector<L: MomentLaw = LinearSpringDamper> {
+    slots: [SlotRef; 3],
+    tsda: CreaseTsda<L>,
+    rate_stiffness: bool,
+}
+
+impl<L: MomentLaw> CreaseConnector<L> {
+    /// A crease connector whose rest angle is the fold angle of the reference coordinates
+    /// (`θ₀ = θ(e_o)`, design note §5.8): `reference` are the local reference values of the slots.
+    pub fn from_reference(law: L, slots: [SlotRef; 3], reference: [Vec3; 3]) -> Result<Self, TsdaError> {
+        let tsda = CreaseTsda::from_reference(law, &reference[0], &reference[1], &reference[2])?;
+        Ok(CreaseConnector { slots, tsda, rate_stiffness: true })
+    }
+
+    /// Rest angle `θ₀`.
+    pub fn rest_angle(&self) -> f64 {
+        self.tsda.rest_angle
+    }
+
+    /// The moment law.
+    pub fn law(&self) -> &L {
+        &self.tsda.law
+    }
+}
+
+fn write_blocks(dst: &mut [f64], blocks: &[[nalgebra::Matrix3<f64>; 3]; 3]) {
+    for i in 0..3 {
+        for j in 0..3 {
+            for c in 0..3 {
+                for d in 0..3 {
+                    dst[(3 * i + c) * 9 + 3 * j + d] = blocks[i][j][(c, d)];
+                }
+            }
+        }
+    }
+}
+
+impl<L: MomentLaw> Connector for CreaseConnector<L> {
+    fn slots(&self) -> &[SlotRef] {
+        &self.slots
+    }
+
+    fn evaluate(
+        &self,
+        e: &[Vec3],
+        v: &[Vec3],
+        t: f64,
+        out: ConnectorOutput<'_>,
+    ) -> Result<ConnectorEnergy, ConnectorError> {
+        let state = CreaseState { coordinates: [e[0], e[1], e[2]], velocities: [v[0], v[1], v[2]] };
+        if out.stiffness.is_none() && out.damping.is_none() {
+            let r = self.tsda.force(&state, t)?;
+            out.force[..3].copy_from_slice(&r.force);
+            let psi = r.angle_deviation;
+            let rate = r.fold_rate;
+            return Ok(ConnectorEnergy {
+                potential: self.tsda.law.potential(psi).unwrap_or(0.0),
+                dissipated_power: self.tsda.law.dissipated_power(psi, rate, t),
+                actuator_power: -self.tsda.law.actuator_moment(t) * rate,
+            });
+        }
+        let r = self.tsda.evaluate_with(&state, t, self.rate_stiffness)?;
+        out.force[..3].copy_from_slice(&r.force);
+        if let Some(k) = out.stiffness {
+            write_blocks(k, &r.stiffness);
+        }
+        if let Some(c) = out.damping {
+            write_blocks(c, &r.damping);
+        }
+        Ok(ConnectorEnergy {
+            potential: r.potential.unwrap_or(0.0),
+            dissipated_power: r.dissipated_power,
+            actuator_power: r.actuator_power,
+        })
+    }
+
+    fn fold_angle(&self, e: &[Vec3]) -> Option<f64> {
+        tsda::fold_angle(&e[0], &e[1], &e[2]).ok()
+    }
+}

@@ -1,0 +1,267 @@
+//! Assembled residual and tangents: rigid motions, crease energy, finite differences, parallel parity.
+mod common;
+use ancf_assembly::{CreaseCoefficient, CreaseSpec, Distribution, GvecKind, Model, Output, SupportKind, System};
+use ancf_element::{PlateSettings, PlateTerms, Vec3};
+use approx::assert_relative_eq;
+use common::*;
+use nalgebra::{Rotation3, Unit};
+use origami_patterns::{miura_ori, simple_fold, MiuraFoldState, MiuraParameters, SimpleFoldState};
+use std::sync::Arc;
+use tsda::Actuation;
+
+fn springs(damping: f64, actuator: Actuation) -> CreaseSpec {
+    CreaseSpec {
+        stiffness: CreaseCoefficient::PerLength { value: 0.188, distribution: Distribution::Even },
+        damping: CreaseCoefficient::PerNode(damping),
+        actuator,
+    }
+}
+
+fn fold_model(angle_deg: f64, elements: [usize; 2], settings: PlateSettings) -> (Model, origami_patterns::PatternMesh) {
+    let pm =
+        simple_fold(40.0, 20.0, SimpleFoldState::FoldAngle(angle_deg.to_radians()), elements).unwrap().mesh().unwrap();
+    let model = Model::from_sheet(pm.mesh.clone(), pet(), settings).unwrap();
+    (model, pm)
+}
+
+fn miura_model(elements: usize) -> Model {
+    let p = MiuraParameters {
+        cells: [2, 2],
+        a: 20.0,
+        b: 20.0,
+        gamma: 60f64.to_radians(),
+        state: MiuraFoldState::ZigzagFoldAngle(80f64.to_radians()),
+        invert: false,
+        elements_per_facet: [elements, elements],
+    };
+    let pm = miura_ori(&p).unwrap().mesh().unwrap();
+    let mut model = Model::from_sheet(pm.mesh, pet(), PlateSettings::default()).unwrap();
+    model.add_crease_tsdas(&springs(2e-5, Actuation::None)).unwrap();
+    model
+}
+
+/// Every rigid motion of a free folded sheet (simple fold; Miura with degree-4 vertices) gives
+/// zero generalized force.
+#[test]
+fn rigid_motions_of_folded_sheets_give_zero_force() {
+    let (mut fold, _) = fold_model(60.0, [2, 2], PlateSettings::default());
+    fold.add_crease_tsdas(&springs(2e-5, Actuation::None)).unwrap();
+    let mut rng = Rng(17);
+    for model in [fold, miura_model(1)] {
+        let system = System::new(model).unwrap();
+        let reference = system.model().reference_state();
+        // Force scale: a 1 % stretch of every position.
+        // Uniform 1 % dilation: positions and gradients scale together.
+        let stretched: Vec<Vec3> = reference.iter().map(|x| 1.01 * x).collect();
+        let zero = vec![0.0; system.dof_free()];
+        let scale = force_only(&system, &free_from_full(&system, &stretched), &zero, 0.0)
+            .iter()
+            .fold(0.0_f64, |m, f| m.max(f.abs()))
+            / 0.01;
+        for _ in 0..4 {
+            let moved = rigid(&system, &reference, &rng.rotation(), 30.0 * rng.vec());
+            let f = force_only(&system, &free_from_full(&system, &moved), &zero, 0.0);
+            let worst = f.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+            assert!(worst <= 1e-10 * scale, "rigid motion force {worst:e} vs scale {scale:e}");
+        }
+    }
+}
+
+/// Folding one facet rigidly by Δθ about the crease stores exactly ½·k_total·Δθ² in the springs
+/// and nothing in the plates.
+#[test]
+fn folding_one_facet_stores_half_k_total_dtheta_squared() {
+    let (mut model, pm) = fold_model(0.0, [2, 2], PlateSettings::default());
+    model.add_crease_tsdas(&springs(0.0, Actuation::None)).unwrap();
+    let system = System::new(model).unwrap();
+    let reference = system.model().reference_state();
+    let k_total = 0.188 * 20.0;
+    for dtheta in [0.3_f64, -0.7, 1.5] {
+        // Facet 2 (flat y < 0) rotates about the crease line (global Y axis through z = −40).
+        let rot = *Rotation3::from_axis_angle(&Unit::new_normalize(Vec3::y()), -dtheta).matrix();
+        let pivot = Vec3::new(0.0, 0.0, -40.0);
+        let moved: Vec<Vec3> = reference
+            .iter()
+            .zip(system.model().gvecs())
+            .map(|(x, g)| {
+                let on_facet_2 = match (&g.kind, g.node) {
+                    (GvecKind::FacetGradient { facet, .. }, _) => *facet == 1,
+                    (GvecKind::Position, Some(n)) => pm.mesh.nodes[n].flat[1] < -1e-9,
+                    _ => false,
+                };
+                match (&g.kind, on_facet_2) {
+                    (GvecKind::Position, true) => rot * (x - pivot) + pivot,
+                    (_, true) => rot * x,
+                    _ => *x,
+                }
+            })
+            .collect();
+        let q = free_from_full(&system, &moved);
+        let v = vec![0.0; q.len()];
+        let mut ws = system.workspace();
+        let e = system.energy(&mut ws, &q, &v, 0.0).unwrap();
+        assert_relative_eq!(e.connector_potential, 0.5 * k_total * dtheta * dtheta, max_relative = 1e-12);
+        assert!(e.membrane + e.bending < 1e-18, "rigid facet rotation strains nothing: {e:?}");
+        let mut angles = Vec::new();
+        system.fold_angles(system.full_state(&ws), &mut angles);
+        for a in angles {
+            assert_relative_eq!(a, dtheta, epsilon = 1e-12);
+        }
+    }
+}
+
+struct Ramp;
+impl ancf_assembly::PrescribedMotion for Ramp {
+    fn position(&self, t: f64) -> Vec3 {
+        Vec3::new(0.0, 20.0 + 0.5 * t * t, 0.0)
+    }
+    fn velocity(&self, t: f64) -> Vec3 {
+        Vec3::new(0.0, t, 0.0)
+    }
+    fn acceleration(&self, _t: f64) -> Vec3 {
+        Vec3::new(0.0, 1.0, 0.0)
+    }
+}
+
+/// A small folded sheet with every kind of contribution: clamped and pinned supports, point
+/// masses, gravity, crease springs + dampers + actuator, a point force and a nodal moment.
+fn loaded_fold(terms: PlateTerms) -> System {
+    let settings = PlateSettings { terms, ..Default::default() };
+    let (mut model, pm) = fold_model(60.0, [2, 2], settings);
+    model.add_crease_tsdas(&springs(0.3, Actuation::Constant(-0.05))).unwrap();
+    for &n in pm.set("top-edge").unwrap() {
+        model.support(n, SupportKind::Clamped).unwrap();
+    }
+    let bottom = pm.set("bottom-edge").unwrap().to_vec();
+    for &n in &bottom {
+        model.add_point_mass(n, 5.43e-6 / bottom.len() as f64).unwrap();
+    }
+    model.set_gravity(Vec3::new(0.0, 0.0, -9810.0)).unwrap();
+    model.add_point_force(bottom[0], Arc::new(|t| Vec3::new(1e-3 * t, 0.0, -2e-3))).unwrap();
+    model.add_nodal_moment(bottom[1], Arc::new(|_| Vec3::new(0.0, 0.02, 0.01))).unwrap();
+    System::new(model).unwrap()
+}
+
+fn perturbed(system: &System, seed: u64, amplitude: f64) -> (Vec<f64>, Vec<f64>) {
+    let mut rng = Rng(seed);
+    let mut q = system.reference_free();
+    for (i, x) in q.iter_mut().enumerate() {
+        *x += amplitude * rng.next() * if system.dof_scale(i) > 1.0 { 5.0 } else { 0.2 };
+    }
+    let v: Vec<f64> = (0..q.len()).map(|_| 10.0 * rng.next()).collect();
+    (q, v)
+}
+
+#[test]
+fn assembled_tangents_match_finite_differences() {
+    // Whole system: plates dominate the scale.
+    let system = loaded_fold(PlateTerms::default());
+    let (q, v) = perturbed(&system, 5, 0.05);
+    let e = evaluate(&system, &q, &v, 0.3);
+    let ek = tangent_error(&system, &q, &v, 0.3, &e.stiffness, false, 1e-6);
+    assert!(ek < 1e-6, "K vs FD: {ek:e}");
+    // Connectors and loads alone (plates switched off), so that their small tangents are tested
+    // at their own scale.
+    let system = loaded_fold(PlateTerms { membrane: false, bending: false });
+    let e = evaluate(&system, &q, &v, 0.3);
+    let ek = tangent_error(&system, &q, &v, 0.3, &e.stiffness, false, 1e-6);
+    let ec = tangent_error(&system, &q, &v, 0.3, &e.damping, true, 1e-4);
+    assert!(ek < 1e-6, "connector K vs FD: {ek:e}");
+    assert!(ec < 1e-8, "connector C vs FD: {ec:e}");
+}
+
+#[test]
+fn stress_free_reference_has_zero_generalized_force_without_loads() {
+    let (mut model, _) = fold_model(60.0, [4, 4], PlateSettings::default());
+    model.add_crease_tsdas(&springs(2e-5, Actuation::None)).unwrap();
+    let system = System::new(model).unwrap();
+    let q = system.reference_free();
+    let f = force_only(&system, &q, &vec![0.0; q.len()], 0.0);
+    // Relative to the force of a unit membrane strain across the sheet, E·t·w ≈ 1.8e4 N.
+    let worst = f.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+    assert!(worst < 1e-12 * 7090.0 * 0.127 * 20.0, "max {worst:e}");
+    assert_eq!(system.effects().len(), 2);
+}
+
+#[test]
+fn parallel_assembly_equals_serial_assembly() {
+    let system = loaded_fold(PlateTerms::default());
+    let (q, v) = perturbed(&system, 9, 0.05);
+    let nnz = system.row_idx().len();
+    let mut results = Vec::new();
+    for parallel in [false, true] {
+        let mut ws = system.workspace();
+        ws.parallel = parallel;
+        let (mut f, mut k, mut c) = (vec![0.0; q.len()], vec![0.0; nnz], vec![0.0; nnz]);
+        system
+            .evaluate(&mut ws, &q, &v, 0.1, Output { force: &mut f, stiffness: Some(&mut k), damping: Some(&mut c) })
+            .unwrap();
+        results.push((f, k, c));
+    }
+    assert_eq!(results[0], results[1], "serial and parallel assembly must agree exactly");
+}
+
+#[test]
+fn mass_matrix_is_symmetric_and_gravity_is_consistent() {
+    let system = loaded_fold(PlateTerms::default());
+    let d = dense(&system, system.mass());
+    let n = system.dof_free();
+    let largest = system.mass().iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+    for i in 0..n {
+        for j in 0..n {
+            assert!((d[i][j] - d[j][i]).abs() <= 1e-14 * largest, "M[{i}][{j}]");
+        }
+    }
+    // Gravity potential of a rigid lift by 1 mm of a free (unsupported) sheet = total weight × 1 mm.
+    let (mut model, pm) = fold_model(60.0, [2, 2], PlateSettings::default());
+    let bottom = pm.set("bottom-edge").unwrap().to_vec();
+    for &n in &bottom {
+        model.add_point_mass(n, 5.43e-6 / bottom.len() as f64).unwrap();
+    }
+    model.set_gravity(Vec3::new(0.0, 0.0, -9810.0)).unwrap();
+    let system = System::new(model).unwrap();
+    let lifted: Vec<Vec3> = system
+        .model()
+        .reference_state()
+        .iter()
+        .zip(system.model().gvecs())
+        .map(|(x, g)| if g.kind == GvecKind::Position { x + Vec3::z() } else { *x })
+        .collect();
+    let q = free_from_full(&system, &lifted);
+    let zero = vec![0.0; q.len()];
+    let mut ws = system.workspace();
+    let e = system.energy(&mut ws, &q, &zero, 0.0).unwrap();
+    let total_mass = 2.0 * 1.384e-9 * 0.127 * 800.0 + 5.43e-6;
+    assert_relative_eq!(e.gravity_potential, total_mass * 9810.0, max_relative = 1e-12);
+    assert_eq!(e.kinetic, 0.0);
+    assert!(system.effects().iter().any(|s| s == "gravity"));
+}
+
+#[test]
+fn prescribed_motion_enters_positions_velocities_and_inertia() {
+    let (mut model, pm) = fold_model(30.0, [2, 2], PlateSettings::default());
+    let corner = origami_patterns::nearest_flat(&pm.mesh, [20.0, 40.0]).unwrap();
+    model.prescribe_position(corner, Arc::new(Ramp)).unwrap();
+    let system = System::new(model).unwrap();
+    let q = system.reference_free();
+    let v = vec![0.0; q.len()];
+    let mut ws = system.workspace();
+    system.expand(&mut ws, &q, &v, 2.0);
+    let g = system.model().nodes()[corner].position;
+    assert_relative_eq!(system.full_state(&ws)[g].y, 22.0);
+    // Inertia coupling: the prescribed acceleration pulls on neighbouring free DOF.
+    let f = force_only(&system, &q, &v, 2.0);
+    assert!(f.iter().any(|x| x.abs() > 0.0));
+    assert!(system.effects().iter().any(|s| s == "prescribed motion"));
+}
+
+#[test]
+fn pinned_support_fixes_only_the_position() {
+    let (mut model, pm) = fold_model(30.0, [2, 2], PlateSettings::default());
+    let n = pm.set("bottom-edge-mid").unwrap()[0];
+    let before = model.dof_total();
+    model.support(n, SupportKind::Pinned).unwrap();
+    let system = System::new(model).unwrap();
+    assert_eq!(system.dof_free(), before - 3);
+    assert!(system.describe_dof(0).contains("node"));
+}
