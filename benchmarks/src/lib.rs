@@ -18,3 +18,19 @@ pub fn deformed_plate(order: GaussOrder) -> (ThinPlate, [Vec3; 12]) {
     }
     (plate, e)
 }
+
+/// A square PET sheet of `n × n` plate elements (10 mm each) with its assembled system, a deformed
+/// free state and output buffers.
+pub fn sheet_system(n: usize) -> (ancf_assembly::System, Vec<f64>, Vec<f64>) {
+    let section = PlateSection::new(7090.0, 0.187, 0.127, 1.384e-9).expect("valid section");
+    let size = 10.0 * n as f64;
+    let pm = origami_patterns::plate([size, size], [n, n], 90.0).expect("valid plate").mesh().expect("meshes");
+    let model = ancf_assembly::Model::from_sheet(pm.mesh, section, PlateSettings::default()).expect("model");
+    let system = ancf_assembly::System::new(model).expect("system");
+    let mut q = system.reference_free();
+    for (i, x) in q.iter_mut().enumerate() {
+        *x += 1e-3 * ((i as f64) * 0.618).sin();
+    }
+    let v = vec![0.0; q.len()];
+    (system, q, v)
+}

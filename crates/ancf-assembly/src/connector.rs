@@ -170,3 +170,95 @@ impl<L: MomentLaw> Connector for CreaseConnector<L> {
         tsda::fold_angle(&e[0], &e[1], &e[2]).ok()
     }
 }
+
+/// General revolute-type TSDA (seed Eqs. 10–13) between a node and ground, or between two nodes:
+/// the moment law acts on the signed rotation of the second frame relative to the first about an
+/// axis fixed in the first (node triads by Gram–Schmidt from `r_x`, `r_y`; relative rotation
+/// through a unit quaternion, so θ → 0 is harmless). Local slots: `(r_x, r_y)` of the node for a
+/// ground TSDA, `(r_xⁱ, r_yⁱ, r_xʲ, r_yʲ)` between two nodes.
+pub struct RevoluteConnector<L: MomentLaw = LinearSpringDamper> {
+    slots: Vec<SlotRef>,
+    tsda: tsda::RevoluteTsda<L>,
+    ground: Option<nalgebra::Matrix3<f64>>,
+}
+
+impl<L: MomentLaw> RevoluteConnector<L> {
+    /// A TSDA from ground (frame = global axes) to a node, about the global `axis`; the rest angle is
+    /// that of the reference gradients `reference = (r_x, r_y)` (zero for a frame aligned with it).
+    pub fn to_ground(law: L, axis: Vec3, slots: [SlotRef; 2], reference: [Vec3; 2]) -> Result<Self, TsdaError> {
+        let ground = nalgebra::Matrix3::identity();
+        let tsda = tsda::RevoluteTsda::from_reference(
+            law,
+            axis,
+            &tsda::TsdaEnd::Ground(ground),
+            &tsda::TsdaEnd::node(reference[0], reference[1]),
+        )?;
+        Ok(RevoluteConnector { slots: slots.to_vec(), tsda, ground: Some(ground) })
+    }
+
+    /// A TSDA between two nodes about `axis` fixed in the first node's triad (local components).
+    pub fn between_nodes(law: L, axis: Vec3, slots: [SlotRef; 4], reference: [Vec3; 4]) -> Result<Self, TsdaError> {
+        let tsda = tsda::RevoluteTsda::from_reference(
+            law,
+            axis,
+            &tsda::TsdaEnd::node(reference[0], reference[1]),
+            &tsda::TsdaEnd::node(reference[2], reference[3]),
+        )?;
+        Ok(RevoluteConnector { slots: slots.to_vec(), tsda, ground: None })
+    }
+
+    /// Rest angle `θ₀`.
+    pub fn rest_angle(&self) -> f64 {
+        self.tsda.rest_angle
+    }
+}
+
+impl<L: MomentLaw> Connector for RevoluteConnector<L> {
+    fn slots(&self) -> &[SlotRef] {
+        &self.slots
+    }
+
+    fn evaluate(
+        &self,
+        e: &[Vec3],
+        v: &[Vec3],
+        t: f64,
+        out: ConnectorOutput<'_>,
+    ) -> Result<ConnectorEnergy, ConnectorError> {
+        let node = |k: usize| tsda::TsdaEnd::Node { coordinates: [e[k], e[k + 1]], velocities: [v[k], v[k + 1]] };
+        let (end_i, end_j, first) = match self.ground {
+            Some(g) => (tsda::TsdaEnd::Ground(g), node(0), 1usize),
+            None => (node(0), node(2), 0usize),
+        };
+        let r = self.tsda.evaluate(&end_i, &end_j, t)?;
+        // Response blocks are (i.r_x, i.r_y, j.r_x, j.r_y); a ground end owns blocks 0, 1.
+        let n = self.slots.len();
+        let block = |local: usize| local + 2 * first;
+        for a in 0..n {
+            let b = block(a);
+            out.force[a] = r.force[b / 2][b % 2];
+        }
+        for (dst, src) in [(out.stiffness, &r.stiffness), (out.damping, &r.damping)] {
+            let Some(dst) = dst else { continue };
+            for a in 0..n {
+                for b in 0..n {
+                    let m = src[block(a)][block(b)];
+                    for c in 0..3 {
+                        for d in 0..3 {
+                            dst[(3 * a + c) * 3 * n + 3 * b + d] = m[(c, d)];
+                        }
+                    }
+                }
+            }
+        }
+        Ok(ConnectorEnergy {
+            potential: r.potential.unwrap_or(0.0),
+            dissipated_power: r.dissipated_power,
+            actuator_power: r.actuator_power,
+        })
+    }
+
+    fn fold_angle(&self, _e: &[Vec3]) -> Option<f64> {
+        None
+    }
+}

@@ -66,11 +66,11 @@ pub mod model;
 pub mod sheet;
 pub mod system;
 
-pub use connector::{Connector, ConnectorEnergy, ConnectorError, ConnectorOutput, CreaseConnector};
+pub use connector::{Connector, ConnectorEnergy, ConnectorError, ConnectorOutput, CreaseConnector, RevoluteConnector};
 pub use dof::{Gvec, GvecKind, SlotRef};
 pub use model::{
-    CreaseCoefficient, CreaseSpec, Distribution, FixedValue, Model, ModelElement, Node, PrescribedMotion, SupportKind,
-    VectorHistory,
+    CreaseCoefficient, CreaseSpec, Distribution, FixedValue, Model, ModelElement, Node, PrescribedMotion,
+    ScalarHistory, SupportKind, VectorHistory,
 };
 pub use sheet::{mesh_sheet, CreaseNode, CreaseSegment, FlatFacet, RigidPlacement, SheetMesh};
 pub use system::{EnergyReport, Output, System, Workspace};

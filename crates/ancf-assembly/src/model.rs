@@ -62,6 +62,9 @@ pub enum SupportKind {
 /// A time-dependent 3-vector (force or moment history).
 pub type VectorHistory = Arc<dyn Fn(f64) -> Vec3 + Send + Sync>;
 
+/// A time-dependent scalar (e.g. a load factor).
+pub type ScalarHistory = Arc<dyn Fn(f64) -> f64 + Send + Sync>;
+
 /// How a crease coefficient (stiffness or damping) is given.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum CreaseCoefficient {
@@ -135,6 +138,7 @@ pub struct Model {
     pub(crate) fixed: Vec<(usize, [bool; 3], FixedValue)>,
     pub(crate) point_masses: Vec<(usize, f64)>,
     pub(crate) gravity: Option<Vec3>,
+    pub(crate) gravity_factor: Option<ScalarHistory>,
     pub(crate) point_forces: Vec<(usize, VectorHistory)>,
 }
 
@@ -300,6 +304,12 @@ impl Model {
         }
         self.gravity = Some(g);
         Ok(())
+    }
+
+    /// Scale gravity by a factor history `λ(t)` (default: constant 1). A static solve that treats
+    /// `t` as the load factor sets `λ(t) = t` to step gravity in with the other loads.
+    pub fn set_gravity_factor(&mut self, factor: ScalarHistory) {
+        self.gravity_factor = Some(factor);
     }
 
     /// A point force (any history) at a node's position.

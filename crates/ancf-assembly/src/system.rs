@@ -295,6 +295,10 @@ impl System {
         })
     }
 
+    fn gravity_factor(&self, t: f64) -> f64 {
+        self.model.gravity_factor.as_ref().map_or(1.0, |f| f(t))
+    }
+
     /// A workspace sized for this system (allocates once).
     pub fn workspace(&self) -> Workspace {
         let ng = self.model.gvecs.len();
@@ -524,8 +528,9 @@ impl System {
             }
         }
         if self.model.gravity.is_some() {
+            let factor = self.gravity_factor(t);
             for (f, g) in force.iter_mut().zip(&self.gravity_free) {
-                *f += g;
+                *f += factor * g;
             }
         }
         for (node, history) in &self.model.point_forces {
@@ -586,8 +591,9 @@ impl System {
             report.dissipated_power += local.connector.dissipated_power;
             report.external_power += local.connector.actuator_power;
         }
+        let factor = self.gravity_factor(t);
         for (g, f) in self.gravity_full.iter().enumerate() {
-            report.gravity_potential -= f.dot(&(ws.q[g] - self.model.gvecs[g].reference));
+            report.gravity_potential -= factor * f.dot(&(ws.q[g] - self.model.gvecs[g].reference));
         }
         for (node, history) in &self.model.point_forces {
             report.external_power += history(t).dot(&ws.v[self.model.nodes[*node].position]);

@@ -265,3 +265,38 @@ fn pinned_support_fixes_only_the_position() {
     assert_eq!(system.dof_free(), before - 3);
     assert!(system.describe_dof(0).contains("node"));
 }
+
+/// A plate hinged to ground at one corner by a general TSDA about global Z (the seed's rigid
+/// pendulum setup): a rigid rotation by φ about Z through the pivot stores ½kφ², and the
+/// assembled tangent matches finite differences.
+#[test]
+fn ground_tsda_restores_rotation_about_its_axis() {
+    let pm = origami_patterns::plate([0.1, 0.02], [2, 1], 90.0).unwrap().mesh().unwrap();
+    let pivot = pm.set("corner-x0y0").unwrap()[0];
+    let mut model = Model::from_sheet(pm.mesh.clone(), pet(), PlateSettings::default()).unwrap();
+    model.support(pivot, SupportKind::Pinned).unwrap();
+    let corner_slots = {
+        let el = model.elements().iter().find(|e| e.nodes[0] == pivot).unwrap();
+        [el.slots[1], el.slots[2]]
+    };
+    let r = model.reference_state();
+    let reference = corner_slots.map(|s| s.coeff * r[s.gvec]);
+    let law = tsda::LinearSpringDamper::new(1000.0, 0.5);
+    let tsda = ancf_assembly::RevoluteConnector::to_ground(law, Vec3::z(), corner_slots, reference).unwrap();
+    assert_eq!(tsda.rest_angle(), 0.0);
+    model.add_connector(Box::new(tsda)).unwrap();
+    let system = System::new(model).unwrap();
+    let reference = system.model().reference_state();
+    for phi in [0.2_f64, -1.1, 2.5] {
+        let rot = *Rotation3::from_axis_angle(&Unit::new_normalize(Vec3::z()), phi).matrix();
+        let moved = rigid(&system, &reference, &rot, Vec3::zeros());
+        let q = free_from_full(&system, &moved);
+        let zero = vec![0.0; q.len()];
+        let e = system.energy(&mut system.workspace(), &q, &zero, 0.0).unwrap();
+        assert_relative_eq!(e.connector_potential, 500.0 * phi * phi, max_relative = 1e-12);
+    }
+    let (q, v) = perturbed(&system, 3, 0.001);
+    let e = evaluate(&system, &q, &v, 0.0);
+    assert!(tangent_error(&system, &q, &v, 0.0, &e.stiffness, false, 1e-7) < 1e-6);
+    assert!(tangent_error(&system, &q, &v, 0.0, &e.damping, true, 1e-4) < 1e-6);
+}
