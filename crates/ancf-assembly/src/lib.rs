@@ -62,12 +62,14 @@
 
 pub mod connector;
 pub mod dof;
+pub mod dynamics;
 pub mod model;
 pub mod sheet;
 pub mod system;
 
 pub use connector::{Connector, ConnectorEnergy, ConnectorError, ConnectorOutput, CreaseConnector, RevoluteConnector};
 pub use dof::{Gvec, GvecKind, SlotRef};
+pub use dynamics::Assembled;
 pub use model::{
     CreaseCoefficient, CreaseSpec, Distribution, FixedValue, Model, ModelElement, Node, PrescribedMotion,
     ScalarHistory, SupportKind, VectorHistory,

@@ -601,6 +601,19 @@ impl System {
         Ok(report)
     }
 
+    /// Elastic energy of every element at a full state (for output fields).
+    pub fn element_energies(&self, full_state: &[Vec3], ws: &mut Workspace, out: &mut Vec<ElasticEnergy>) {
+        out.clear();
+        let local = &mut ws.locals[0];
+        for el in &self.model.elements {
+            let n = el.slots.len();
+            for (k, s) in el.slots.iter().enumerate() {
+                local.e[k] = s.coeff * full_state[s.gvec];
+            }
+            out.push(el.element.energy(&local.e[..n]));
+        }
+    }
+
     /// Current position of a material point of an element (`local ∈ [0,1]²`), from a full state.
     pub fn material_point(&self, full_state: &[Vec3], element: usize, local: [f64; 2]) -> Option<Vec3> {
         let el = self.model.elements.get(element)?;

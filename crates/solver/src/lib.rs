@@ -1,6 +1,204 @@
 //! # solver — time integration and static equilibrium of second-order systems
 //!
-//! This crate will own the second-order system trait, generalized-α and Newmark integrators, the
-//! static Newton solver, and the sparse linear-solver wrapper over faer (symbolic analysis once,
-//! numeric factorizations many). It knows nothing of ANCF. Its content lands with issue #4.
+//! This crate owns the numerical machinery that advances a second-order system
+//!
+//! ```text
+//!     M q̈ = Q(q, q̇, t),          M constant, symmetric positive definite,
+//!     K = −∂Q/∂q,  C = −∂Q/∂q̇    (tangents, may be non-symmetric),
+//! ```
+//!
+//! in time, and that solves its static equilibrium `Q(q, 0, λ) = 0`. It knows nothing of ANCF
+//! plates, creases or scenes: a model enters only through the [`SecondOrderSystem`] trait
+//! (design note `ancf-thin-plate.md` §7.1).
+//!
+//! What lives here:
+//!
+//! * [`linear`] — the sparse LU wrapper over faer: symbolic analysis once per pattern, numeric
+//!   factorizations many times, in-place solves into preallocated scratch, the iteration matrix
+//!   `S = m·M + d·C + k·K` on the shared pattern, and a 1-norm condition estimate.
+//! * [`integrator`] — the [`Integrator`](integrator::Integrator) trait, the Newmark family
+//!   ([`Newmark`](integrator::Newmark), design note §7.2) and generalized-α
+//!   ([`GeneralizedAlpha`](integrator::GeneralizedAlpha); Chung & Hulbert 1993 — balance at
+//!   shifted times, second-order condition γ = ½ − α_m + α_f (their Eq. (17)), parameters from ρ∞
+//!   (their Eq. (25)); Arnold & Brüls 2007; design note §7.3), consistent start (§7.5), full and
+//!   modified Newton (§7.4), step rejection/halving, and the [`simulate`](integrator::simulate)
+//!   driver with observer and progress callbacks and run statistics.
+//! * [`statics`] — static Newton with load stepping, automatic sub-stepping and a backtracking
+//!   line search. In static mode the time argument of [`SecondOrderSystem::evaluate`] carries the
+//!   **load factor λ ∈ [0, 1]**.
+//!
+//! Errors are typed ([`SolverError`]); invalid input returns an error, never a panic.
 #![warn(missing_docs)]
+
+pub mod integrator;
+pub mod linear;
+pub mod statics;
+
+mod error;
+
+pub use error::{NewtonFailure, SolverError};
+
+/// Error type returned by [`SecondOrderSystem::evaluate`].
+pub type SystemError = Box<dyn std::error::Error + Send + Sync>;
+
+/// Sparse pattern shared by M, K and C: compressed sparse columns, rows sorted within each column.
+///
+/// `col_ptr` has `dof + 1` entries starting at 0; the row indices of column `j` are
+/// `row_idx[col_ptr[j]..col_ptr[j + 1]]`, strictly increasing. The diagonal must be part of the
+/// pattern (M is positive definite). Value arrays (mass, stiffness, damping, iteration matrix)
+/// are stored in the same order as `row_idx`.
+#[derive(Clone, Copy, Debug)]
+pub struct Pattern<'a> {
+    /// Column pointers, length `dof + 1`.
+    pub col_ptr: &'a [usize],
+    /// Row indices, length `nnz`, sorted within each column.
+    pub row_idx: &'a [usize],
+}
+
+impl Pattern<'_> {
+    /// Number of stored entries.
+    pub fn nnz(&self) -> usize {
+        self.row_idx.len()
+    }
+}
+
+/// What the integrator asks for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Request {
+    /// Also compute the tangents K = −∂Q/∂q and C = −∂Q/∂v.
+    pub tangent: bool,
+}
+
+/// Caller-owned output buffers (allocated once by [`Evaluation::new`]).
+#[derive(Clone, Debug)]
+pub struct Evaluation {
+    /// Generalized force Q, length `dof`.
+    pub force: Vec<f64>,
+    /// Tangent stiffness K = −∂Q/∂q on the pattern, length `nnz`.
+    pub stiffness: Vec<f64>,
+    /// Tangent damping C = −∂Q/∂v on the pattern, length `nnz`.
+    pub damping: Vec<f64>,
+}
+
+impl Evaluation {
+    /// Zero-filled buffers for a system with `dof` unknowns and `nnz` pattern entries.
+    pub fn new(dof: usize, nnz: usize) -> Self {
+        Self { force: vec![0.0; dof], stiffness: vec![0.0; nnz], damping: vec![0.0; nnz] }
+    }
+}
+
+/// A second-order system `M q̈ = Q(q, q̇, t)` with constant mass matrix.
+pub trait SecondOrderSystem {
+    /// Number of unknowns.
+    fn dof(&self) -> usize;
+    /// Sparse pattern shared by M, K and C.
+    fn pattern(&self) -> Pattern<'_>;
+    /// Constant mass matrix values on the pattern (symmetric positive definite).
+    fn mass(&self) -> &[f64];
+    /// Generalized force Q(q, v, t) into out.force; if request.tangent, K = −∂Q/∂q into out.stiffness and
+    /// C = −∂Q/∂v into out.damping (values on the pattern; may be non-symmetric).
+    ///
+    /// In static mode ([`statics`]) `v` is zero and `t` is the load factor λ.
+    fn evaluate(
+        &mut self,
+        q: &[f64],
+        v: &[f64],
+        t: f64,
+        request: Request,
+        out: &mut Evaluation,
+    ) -> Result<(), Box<dyn std::error::Error + Send + Sync>>;
+    /// Characteristic magnitude of each DOF for scale-aware convergence tests (default 1).
+    fn dof_scale(&self, _dof: usize) -> f64 {
+        1.0
+    }
+    /// Human-readable description of a DOF for diagnostics (default "dof N").
+    fn describe_dof(&self, dof: usize) -> String {
+        format!("dof {dof}")
+    }
+}
+
+/// Validated structural data of a system, shared by the integrators and the static solver.
+#[derive(Clone, Debug)]
+pub(crate) struct SystemLayout {
+    pub(crate) dof: usize,
+    pub(crate) nnz: usize,
+    /// Position of the diagonal entry of each column in the value arrays.
+    pub(crate) diag: Vec<usize>,
+    /// 1 / dof_scale(i).
+    pub(crate) inv_scale: Vec<f64>,
+    /// Validated copy of the pattern.
+    pub(crate) col_ptr: Vec<usize>,
+    /// Validated copy of the pattern.
+    pub(crate) row_idx: Vec<usize>,
+}
+
+impl SystemLayout {
+    /// Validates the pattern and the DOF scales (and, if `check_mass`, the mass values).
+    pub(crate) fn new(system: &dyn SecondOrderSystem, check_mass: bool) -> Result<Self, SolverError> {
+        let dof = system.dof();
+        let pattern = system.pattern();
+        let diag = linear::validate_pattern(dof, pattern)?;
+        let nnz = pattern.nnz();
+        let mut inv_scale = Vec::with_capacity(dof);
+        for i in 0..dof {
+            let s = system.dof_scale(i);
+            if !(s.is_finite() && s > 0.0) {
+                return Err(SolverError::InvalidParameter {
+                    name: "dof_scale",
+                    value: s,
+                    reason: "DOF scales must be finite and positive",
+                });
+            }
+            inv_scale.push(1.0 / s);
+        }
+        if check_mass {
+            let mass = system.mass();
+            if mass.len() != nnz {
+                return Err(SolverError::DimensionMismatch { what: "mass values", expected: nnz, got: mass.len() });
+            }
+            if let Some(k) = mass.iter().position(|m| !m.is_finite()) {
+                return Err(SolverError::InvalidMass { dof: col_of(pattern, k), reason: "non-finite entry" });
+            }
+            for (j, &d) in diag.iter().enumerate() {
+                if mass[d] <= 0.0 {
+                    return Err(SolverError::InvalidMass { dof: j, reason: "non-positive diagonal entry" });
+                }
+            }
+        }
+        Ok(Self { dof, nnz, diag, inv_scale, col_ptr: pattern.col_ptr.to_vec(), row_idx: pattern.row_idx.to_vec() })
+    }
+
+    /// The validated pattern.
+    pub(crate) fn pattern(&self) -> Pattern<'_> {
+        Pattern { col_ptr: &self.col_ptr, row_idx: &self.row_idx }
+    }
+
+    /// Checks that the system still has the validated shape.
+    pub(crate) fn check_same(&self, system: &dyn SecondOrderSystem) -> Result<(), SolverError> {
+        if system.dof() != self.dof {
+            return Err(SolverError::DimensionMismatch { what: "system dof", expected: self.dof, got: system.dof() });
+        }
+        let nnz = system.pattern().nnz();
+        if nnz != self.nnz {
+            return Err(SolverError::DimensionMismatch { what: "pattern nnz", expected: self.nnz, got: nnz });
+        }
+        Ok(())
+    }
+}
+
+fn col_of(pattern: Pattern<'_>, k: usize) -> usize {
+    pattern.col_ptr.partition_point(|&p| p <= k).saturating_sub(1)
+}
+
+/// y = A x for a matrix with values `values` on `pattern` (CSC). No allocation.
+pub(crate) fn csc_matvec(pattern: Pattern<'_>, values: &[f64], x: &[f64], y: &mut [f64]) {
+    y.fill(0.0);
+    for (j, &xj) in x.iter().enumerate() {
+        if xj == 0.0 {
+            continue;
+        }
+        for k in pattern.col_ptr[j]..pattern.col_ptr[j + 1] {
+            y[pattern.row_idx[k]] += values[k] * xj;
+        }
+    }
+}
