@@ -1,0 +1,572 @@
+//! From a validated [`Scene`] to the assembled [`System`]: only the effects that are on are built.
+
+use crate::error::{Result, SceneError};
+use crate::spec::*;
+use ancf_assembly::{
+    CreaseCoefficient, CreaseConnector, Distribution, Model, RevoluteConnector, SlotRef, System, VectorHistory,
+};
+use ancf_element::{GaussOrder, PlateSection, PlateSettings, PlateTerms, Vec3};
+use origami_patterns::{PatternMesh, SimpleFoldState};
+use std::collections::BTreeMap;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Arc;
+use tsda::{Actuation, MomentLaw, MomentValue};
+
+/// How often each scene-built force term has been evaluated (relaxed atomic counters; one
+/// increment per term per evaluation, negligible next to a plate). A term that is off has no
+/// object at all, so its counter stays 0: this is how tests prove "off is never evaluated".
+#[derive(Debug, Default)]
+pub struct EvaluationCounters {
+    /// Crease spring term `kψ` (and its potential).
+    pub crease_spring: AtomicUsize,
+    /// Crease damper term `cθ̇` (and its dissipated power).
+    pub crease_damper: AtomicUsize,
+    /// Crease actuator `M_t(t)`.
+    pub crease_actuator: AtomicUsize,
+    /// Ground-connector spring term.
+    pub connector_spring: AtomicUsize,
+    /// Ground-connector damper term.
+    pub connector_damper: AtomicUsize,
+    /// Ground-connector actuator.
+    pub connector_actuator: AtomicUsize,
+    /// Applied point forces.
+    pub point_forces: AtomicUsize,
+    /// Applied nodal moments.
+    pub nodal_moments: AtomicUsize,
+}
+
+/// A plain copy of [`EvaluationCounters`].
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct CounterSnapshot {
+    /// See [`EvaluationCounters::crease_spring`].
+    pub crease_spring: usize,
+    /// See [`EvaluationCounters::crease_damper`].
+    pub crease_damper: usize,
+    /// See [`EvaluationCounters::crease_actuator`].
+    pub crease_actuator: usize,
+    /// See [`EvaluationCounters::connector_spring`].
+    pub connector_spring: usize,
+    /// See [`EvaluationCounters::connector_damper`].
+    pub connector_damper: usize,
+    /// See [`EvaluationCounters::connector_actuator`].
+    pub connector_actuator: usize,
+    /// See [`EvaluationCounters::point_forces`].
+    pub point_forces: usize,
+    /// See [`EvaluationCounters::nodal_moments`].
+    pub nodal_moments: usize,
+}
+
+impl EvaluationCounters {
+    /// Current values.
+    pub fn snapshot(&self) -> CounterSnapshot {
+        let l = |a: &AtomicUsize| a.load(Ordering::Relaxed);
+        CounterSnapshot {
+            crease_spring: l(&self.crease_spring),
+            crease_damper: l(&self.crease_damper),
+            crease_actuator: l(&self.crease_actuator),
+            connector_spring: l(&self.connector_spring),
+            connector_damper: l(&self.connector_damper),
+            connector_actuator: l(&self.connector_actuator),
+            point_forces: l(&self.point_forces),
+            nodal_moments: l(&self.nodal_moments),
+        }
+    }
+}
+
+fn bump(a: &AtomicUsize) {
+    a.fetch_add(1, Ordering::Relaxed);
+}
+
+/// Which counters a [`SceneMomentLaw`] reports to.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LawFamily {
+    /// A crease TSDA.
+    Crease,
+    /// A ground connector.
+    Connector,
+}
+
+/// The moment law of a scene-built TSDA: `M = kψ + cθ̇ + M_t(t)` holding only the terms that are
+/// on — a term that is off is `None` and never computed.
+#[derive(Clone, Debug)]
+pub struct SceneMomentLaw {
+    spring: Option<f64>,
+    damper: Option<f64>,
+    actuator: Option<Actuation>,
+    counters: Arc<EvaluationCounters>,
+    family: LawFamily,
+}
+
+impl SceneMomentLaw {
+    /// A law of the given terms reporting to `counters`.
+    pub fn new(
+        spring: Option<f64>,
+        damper: Option<f64>,
+        actuator: Option<Actuation>,
+        counters: Arc<EvaluationCounters>,
+        family: LawFamily,
+    ) -> Self {
+        SceneMomentLaw { spring, damper, actuator, counters, family }
+    }
+    /// Stiffness, if the spring is on.
+    pub fn spring(&self) -> Option<f64> {
+        self.spring
+    }
+    /// Damping, if the damper is on.
+    pub fn damper(&self) -> Option<f64> {
+        self.damper
+    }
+    /// Actuator schedule, if actuation is on.
+    pub fn actuator(&self) -> Option<&Actuation> {
+        self.actuator.as_ref()
+    }
+    fn counter(&self, term: usize) -> &AtomicUsize {
+        let c = &self.counters;
+        match (self.family, term) {
+            (LawFamily::Crease, 0) => &c.crease_spring,
+            (LawFamily::Crease, 1) => &c.crease_damper,
+            (LawFamily::Crease, _) => &c.crease_actuator,
+            (LawFamily::Connector, 0) => &c.connector_spring,
+            (LawFamily::Connector, 1) => &c.connector_damper,
+            (LawFamily::Connector, _) => &c.connector_actuator,
+        }
+    }
+}
+
+impl MomentLaw for SceneMomentLaw {
+    fn evaluate(&self, psi: f64, rate: f64, time: f64) -> MomentValue {
+        let mut m = MomentValue::default();
+        if let Some(k) = self.spring {
+            bump(self.counter(0));
+            m.moment += k * psi;
+            m.d_moment_d_angle = k;
+        }
+        if let Some(c) = self.damper {
+            bump(self.counter(1));
+            m.moment += c * rate;
+            m.d_moment_d_rate = c;
+        }
+        if let Some(a) = &self.actuator {
+            bump(self.counter(2));
+            m.moment += a.moment(time);
+        }
+        m
+    }
+    fn potential(&self, psi: f64) -> Option<f64> {
+        self.spring.map(|k| {
+            bump(self.counter(0));
+            0.5 * k * psi * psi
+        })
+    }
+    fn actuator_moment(&self, time: f64) -> f64 {
+        self.actuator.as_ref().map_or(0.0, |a| {
+            bump(self.counter(2));
+            a.moment(time)
+        })
+    }
+    fn dissipated_power(&self, _psi: f64, rate: f64, _time: f64) -> f64 {
+        self.damper.map_or(0.0, |c| {
+            bump(self.counter(1));
+            c * rate * rate
+        })
+    }
+}
+
+/// A probe resolved on the mesh.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ResolvedProbe {
+    /// Name.
+    pub name: String,
+    /// What it records.
+    pub kind: ProbeKind,
+    /// Node indices (into [`Model::nodes`]).
+    pub nodes: Vec<usize>,
+    /// For fold-angle probes: indices into [`Model::crease_nodes`] of the crease nodes of the crease
+    /// segments lying entirely in the set (if none does: of every crease node at the set's nodes).
+    pub crease_nodes: Vec<usize>,
+    /// For fold-angle probes: connector indices of the crease TSDAs at those crease nodes (empty if
+    /// no crease term is on; the fold angle can still be measured from `crease_nodes`).
+    pub crease_connectors: Vec<usize>,
+}
+
+/// One scene-built crease TSDA.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CreaseTsdaInfo {
+    /// Connector index (into [`Model::connectors`]).
+    pub connector: usize,
+    /// Crease node index (into [`Model::crease_nodes`]).
+    pub crease_node: usize,
+    /// Torsional stiffness at this node (N·m/rad), if springs are on.
+    pub stiffness: Option<f64>,
+    /// Torsional damping at this node (N·m·s/rad), if damping is on.
+    pub damping: Option<f64>,
+    /// Rest (stress-free) fold angle (rad), from the reference geometry.
+    pub rest_angle: f64,
+}
+
+/// Integrator and output settings, as plain data for the CLI.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RunSettings {
+    /// Integrator.
+    pub integrator: IntegratorSettings,
+    /// Output.
+    pub output: OutputSettings,
+}
+
+/// A scene turned into an assembled system.
+pub struct BuiltScene {
+    /// Title.
+    pub title: String,
+    /// The assembled system (its model via [`System::model`]).
+    pub system: System,
+    /// Probes resolved to node and connector indices.
+    pub probes: Vec<ResolvedProbe>,
+    /// The `[effects]` names that are on and were assembled.
+    pub effects: Vec<String>,
+    /// What was parsed but not assembled (an effect that is off) or is on with nothing to build.
+    pub notes: Vec<String>,
+    /// Integrator and output settings.
+    pub settings: RunSettings,
+    /// The pattern's named node sets.
+    pub node_sets: BTreeMap<String, Vec<usize>>,
+    /// Every crease TSDA the scene built, in connector order. (The scene builds crease connectors
+    /// with its own [`SceneMomentLaw`] through [`Model::add_connector`], so
+    /// [`Model::crease_connectors`] and [`System::fold_angles`] do not list them; use this.)
+    pub crease_connectors: Vec<CreaseTsdaInfo>,
+    /// Evaluation counters of the scene-built terms.
+    pub counters: Arc<EvaluationCounters>,
+}
+
+impl BuiltScene {
+    /// A few lines for the run summary: size, effects on, notes.
+    pub fn summary(&self) -> String {
+        let mut s = String::new();
+        if !self.title.is_empty() {
+            s += &format!("{}\n", self.title);
+        }
+        s += &format!(
+            "{} DOF ({} free), {} plate elements, {} crease TSDAs\n",
+            self.system.dof_total(),
+            self.system.dof_free(),
+            self.system.model().elements().len(),
+            self.crease_connectors.len()
+        );
+        s += &format!(
+            "effects on: {}\n",
+            if self.effects.is_empty() { "none".to_string() } else { self.effects.join(", ") }
+        );
+        s += &format!("assembled: {}\n", self.system.effects().join("; "));
+        for n in &self.notes {
+            s += &format!("note: {n}\n");
+        }
+        s
+    }
+
+    /// Current evaluation counts.
+    pub fn counts(&self) -> CounterSnapshot {
+        self.counters.snapshot()
+    }
+}
+
+fn build_err(context: &str, e: impl std::fmt::Display) -> SceneError {
+    SceneError::Build(format!("{context}: {e}"))
+}
+
+fn resolve(pm: &PatternMesh, set: &NodeSet) -> Result<Vec<usize>> {
+    let nodes = match &set.selection {
+        NodeSelection::Named(name) => pm.sets.get(name).cloned().ok_or_else(|| SceneError::Invalid {
+            key: set.key.clone(),
+            line: set.line,
+            reason: format!(
+                "unknown node set `{name}`; this pattern has: {}",
+                pm.sets.keys().cloned().collect::<Vec<_>>().join(", ")
+            ),
+        })?,
+        NodeSelection::Near(p) => {
+            origami_patterns::nearest_reference(&pm.mesh, Vec3::new(p[0], p[1], p[2])).into_iter().collect()
+        }
+    };
+    if nodes.is_empty() {
+        return Err(SceneError::Invalid {
+            key: set.key.clone(),
+            line: set.line,
+            reason: "the node set is empty".into(),
+        });
+    }
+    Ok(nodes)
+}
+
+fn coefficient_at(c: &CreaseCoefficient, node: &ancf_assembly::CreaseNode) -> f64 {
+    match *c {
+        CreaseCoefficient::PerNode(v) => v,
+        CreaseCoefficient::PerLength { value, distribution: Distribution::Even } => {
+            value * node.segment_length / node.nodes_on_segment.max(1) as f64
+        }
+        CreaseCoefficient::PerLength { value, distribution: Distribution::Tributary } => value * node.tributary_length,
+    }
+}
+
+/// The `(r_x, r_y)` slots of a node in the first element that has it.
+fn gradient_slots(model: &Model, node: usize) -> Option<[SlotRef; 2]> {
+    model.elements().iter().find_map(|e| {
+        let local = e.nodes.iter().position(|&n| n == node)?;
+        (e.slots.len() >= 3 * (local + 1)).then(|| [e.slots[3 * local + 1], e.slots[3 * local + 2]])
+    })
+}
+
+/// Build the model of a validated scene: pattern → mesh → plates, then supports and only the
+/// effects that are on; assemble the [`System`]; resolve the probes.
+pub fn build(scene: &Scene) -> Result<BuiltScene> {
+    let n_elements = scene.pattern.element_count();
+    if n_elements > MAX_ELEMENTS {
+        return Err(SceneError::Build(format!(
+            "the mesh would have {n_elements} plate elements; at most {MAX_ELEMENTS} are allowed"
+        )));
+    }
+    let pattern = match scene.pattern {
+        PatternSpec::Plate { size, elements, skew } => origami_patterns::plate(size, elements, skew.to_degrees()),
+        PatternSpec::SimpleFold { facet_length, facet_width, fold_angle, elements_per_facet } => {
+            origami_patterns::simple_fold(
+                facet_length,
+                facet_width,
+                SimpleFoldState::FoldAngle(fold_angle),
+                elements_per_facet,
+            )
+        }
+        PatternSpec::MiuraOri { .. } => match scene.pattern.miura_parameters() {
+            Some(Ok(p)) => origami_patterns::miura_ori(&p),
+            Some(Err(e)) => return Err(SceneError::Build(e)),
+            None => return Err(SceneError::Build("inconsistent Miura pattern".into())),
+        },
+    }
+    .map_err(|e| build_err("pattern", e))?;
+    let pm = pattern.mesh().map_err(|e| build_err("meshing", e))?;
+
+    // Resolve every node set first (errors name the key and line).
+    let supports: Vec<_> =
+        scene.supports.iter().map(|s| resolve(&pm, &s.nodes).map(|n| (n, s))).collect::<Result<_>>()?;
+    let masses: Vec<_> = scene.masses.iter().map(|s| resolve(&pm, &s.nodes).map(|n| (n, s))).collect::<Result<_>>()?;
+    let connectors: Vec<_> =
+        scene.connectors.iter().map(|s| resolve(&pm, &s.nodes).map(|n| (n, s))).collect::<Result<_>>()?;
+    let loads: Vec<_> = scene.loads.iter().map(|s| resolve(&pm, &s.nodes).map(|n| (n, s))).collect::<Result<_>>()?;
+    let probe_nodes: Vec<_> = scene.probes.iter().map(|p| resolve(&pm, &p.nodes)).collect::<Result<_>>()?;
+    let node_sets = pm.sets.clone();
+
+    let sh = &scene.sheet;
+    let section = PlateSection::new(sh.youngs_modulus, sh.poisson_ratio, sh.thickness, sh.density)
+        .map_err(|e| build_err("sheet", e))?;
+    let settings = PlateSettings {
+        terms: PlateTerms { membrane: scene.effects.membrane, bending: scene.effects.bending },
+        quadrature: GaussOrder::new(sh.gauss_order).map_err(|e| build_err("sheet.gauss_order", e))?,
+    };
+    let mut model = Model::from_sheet(pm.mesh, section, settings).map_err(|e| build_err("plates", e))?;
+    let fx = &scene.effects;
+    let counters = Arc::new(EvaluationCounters::default());
+    let mut effects = Vec::new();
+    let mut notes = Vec::new();
+    let off = |notes: &mut Vec<String>, what: String, effect: &str| {
+        notes.push(format!("{what} parsed but not assembled: effect `{effect}` is off"));
+    };
+
+    for (nodes, s) in &supports {
+        for &n in nodes {
+            model.support(n, s.kind).map_err(|e| build_err(&s.nodes.key, e))?;
+        }
+    }
+
+    if fx.membrane {
+        effects.push("membrane".to_string());
+    }
+    if fx.bending {
+        effects.push("bending".to_string());
+    }
+    if !fx.membrane && !fx.bending {
+        notes.push("membrane and bending are both off: the plates carry mass only".into());
+    }
+
+    if fx.gravity {
+        let g = scene.gravity;
+        model.set_gravity(Vec3::new(g[0], g[1], g[2])).map_err(|e| build_err("world.gravity", e))?;
+        effects.push("gravity".into());
+    } else if scene.gravity_given {
+        off(&mut notes, "[world] gravity".into(), "gravity");
+    }
+
+    if fx.masses {
+        for (nodes, s) in &masses {
+            let each = s.mass / nodes.len() as f64;
+            for &n in nodes {
+                model.add_point_mass(n, each).map_err(|e| build_err(&s.nodes.key, e))?;
+            }
+        }
+        if masses.is_empty() {
+            notes.push("effect `masses` is on but no [[masses]] are declared".into());
+        } else {
+            effects.push("masses".into());
+        }
+    } else if !masses.is_empty() {
+        off(&mut notes, format!("[[masses]] ({} entries)", masses.len()), "masses");
+    }
+
+    // Creases: a law holding only the terms that are on; no connector at all if none is.
+    let mut crease_connectors = Vec::new();
+    if let Some(c) = &scene.creases {
+        let spring = c.stiffness.filter(|_| fx.crease_springs);
+        let damper = c.damping.filter(|_| fx.crease_damping);
+        let actuator = c.actuator.clone().filter(|_| fx.crease_actuation);
+        for (given, on, what, effect) in [
+            (c.stiffness.is_some(), fx.crease_springs, "[creases] stiffness", "crease_springs"),
+            (c.damping.is_some(), fx.crease_damping, "[creases] damping", "crease_damping"),
+            (c.actuator.is_some(), fx.crease_actuation, "[creases] actuator", "crease_actuation"),
+        ] {
+            if given && !on {
+                off(&mut notes, what.to_string(), effect);
+            }
+        }
+        if spring.is_some() || damper.is_some() || actuator.is_some() {
+            let crease_nodes = model.crease_nodes().to_vec();
+            if crease_nodes.is_empty() {
+                notes.push("crease effects are on but the pattern has no creases".into());
+            }
+            for (i, cn) in crease_nodes.iter().enumerate() {
+                let law = SceneMomentLaw::new(
+                    spring.as_ref().map(|k| coefficient_at(k, cn)),
+                    damper.as_ref().map(|d| coefficient_at(d, cn)),
+                    actuator.clone(),
+                    counters.clone(),
+                    LawFamily::Crease,
+                );
+                let slots = [cn.tangent, cn.transverse_a, cn.transverse_b];
+                let gv = model.gvecs();
+                let reference = slots.map(|s| s.coeff * gv[s.gvec].reference);
+                let con = CreaseConnector::from_reference(law, slots, reference)
+                    .map_err(|e| build_err(&format!("crease node {i} (segment {})", cn.segment), e))?;
+                let (stiffness, damping, rest_angle) = (con.law().spring(), con.law().damper(), con.rest_angle());
+                let connector = model.add_connector(Box::new(con)).map_err(|e| build_err("creases", e))?;
+                crease_connectors.push(CreaseTsdaInfo { connector, crease_node: i, stiffness, damping, rest_angle });
+            }
+            if !crease_nodes.is_empty() {
+                for (on, name) in [
+                    (spring.is_some(), "crease_springs"),
+                    (damper.is_some(), "crease_damping"),
+                    (actuator.is_some(), "crease_actuation"),
+                ] {
+                    if on {
+                        effects.push(name.to_string());
+                    }
+                }
+            }
+        }
+    }
+
+    if fx.connectors {
+        for (nodes, s) in &connectors {
+            let axis = Vec3::new(s.axis[0], s.axis[1], s.axis[2]);
+            for &n in nodes {
+                let slots = gradient_slots(&model, n).ok_or_else(|| SceneError::Invalid {
+                    key: s.nodes.key.clone(),
+                    line: s.nodes.line,
+                    reason: format!("node {n} belongs to no plate element"),
+                })?;
+                let gv = model.gvecs();
+                let reference = slots.map(|sl| sl.coeff * gv[sl.gvec].reference);
+                let law = SceneMomentLaw::new(
+                    s.stiffness,
+                    s.damping,
+                    s.actuator.clone(),
+                    counters.clone(),
+                    LawFamily::Connector,
+                );
+                let con = RevoluteConnector::to_ground(law, axis, slots, reference)
+                    .map_err(|e| build_err(&s.nodes.key, e))?;
+                model.add_connector(Box::new(con)).map_err(|e| build_err(&s.nodes.key, e))?;
+            }
+        }
+        if connectors.is_empty() {
+            notes.push("effect `connectors` is on but no [[connectors]] are declared".into());
+        } else {
+            effects.push("connectors".into());
+        }
+    } else if !connectors.is_empty() {
+        off(&mut notes, format!("[[connectors]] ({} entries)", connectors.len()), "connectors");
+    }
+
+    if fx.loads {
+        for (nodes, s) in &loads {
+            let share = 1.0 / nodes.len() as f64;
+            for &n in nodes {
+                let c = counters.clone();
+                match s.kind {
+                    LoadKind::Force(f) => {
+                        let f = Vec3::new(f[0], f[1], f[2]) * share;
+                        let h: VectorHistory = Arc::new(move |_t| {
+                            bump(&c.point_forces);
+                            f
+                        });
+                        model.add_point_force(n, h).map_err(|e| build_err(&s.nodes.key, e))?;
+                    }
+                    LoadKind::Moment(m) => {
+                        let m = Vec3::new(m[0], m[1], m[2]) * share;
+                        let h: VectorHistory = Arc::new(move |_t| {
+                            bump(&c.nodal_moments);
+                            m
+                        });
+                        model.add_nodal_moment(n, h).map_err(|e| build_err(&s.nodes.key, e))?;
+                    }
+                }
+            }
+        }
+        if loads.is_empty() {
+            notes.push("effect `loads` is on but no [[loads]] are declared".into());
+        } else {
+            effects.push("loads".into());
+        }
+    } else if !loads.is_empty() {
+        off(&mut notes, format!("[[loads]] ({} entries)", loads.len()), "loads");
+    }
+
+    // Probes.
+    let mut probes = Vec::with_capacity(scene.probes.len());
+    for (p, nodes) in scene.probes.iter().zip(probe_nodes) {
+        let (mut cnodes, mut ccons) = (Vec::new(), Vec::new());
+        if p.kind == ProbeKind::FoldAngle {
+            // The crease segments lying entirely in the set; if there are none, every crease
+            // node at the set's nodes (a single node picks all creases through it).
+            let cns = model.crease_nodes();
+            let at = |i: usize| nodes.contains(&cns[i].node);
+            let whole = |seg: usize| cns.iter().filter(|c| c.segment == seg).all(|c| nodes.contains(&c.node));
+            cnodes = (0..cns.len()).filter(|&i| at(i) && whole(cns[i].segment)).collect();
+            if cnodes.is_empty() {
+                cnodes = (0..cns.len()).filter(|&i| at(i)).collect();
+            }
+            if cnodes.is_empty() {
+                return Err(SceneError::Invalid {
+                    key: p.nodes.key.clone(),
+                    line: p.nodes.line,
+                    reason: "a fold-angle probe needs crease nodes, and this set has none".into(),
+                });
+            }
+            ccons = crease_connectors.iter().filter(|c| cnodes.contains(&c.crease_node)).map(|c| c.connector).collect();
+        }
+        probes.push(ResolvedProbe {
+            name: p.name.clone(),
+            kind: p.kind,
+            nodes,
+            crease_nodes: cnodes,
+            crease_connectors: ccons,
+        });
+    }
+
+    let system = System::new(model).map_err(|e| build_err("assembly", e))?;
+    Ok(BuiltScene {
+        title: scene.title.clone(),
+        system,
+        probes,
+        effects,
+        notes,
+        settings: RunSettings { integrator: scene.integrator, output: scene.output },
+        node_sets,
+        crease_connectors,
+        counters,
+    })
+}
