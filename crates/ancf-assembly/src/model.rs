@@ -236,11 +236,25 @@ impl Model {
             let reference = slots.map(|s| s.coeff * self.gvecs[s.gvec].reference);
             let connector = CreaseConnector::from_reference(law, slots, reference)
                 .map_err(|e| AssemblyError::InvalidMesh(format!("crease node {i} (segment {}): {e}", cn.segment)))?;
-            let idx = self.add_connector(Box::new(connector))?;
-            self.crease_connectors.push((idx, i));
-            added.push(idx);
+            added.push(self.add_crease_connector(Box::new(connector), i)?);
         }
         Ok(added)
+    }
+
+    /// Add a crease connector of any type for crease node `crease_node` (an index into
+    /// [`Model::crease_nodes`]) and register it, so that [`crate::System::fold_angles`] and the
+    /// effect list count it as a crease TSDA. Returns the connector index.
+    pub fn add_crease_connector(
+        &mut self,
+        connector: Box<dyn Connector>,
+        crease_node: usize,
+    ) -> Result<usize, AssemblyError> {
+        if crease_node >= self.crease_nodes.len() {
+            return Err(AssemblyError::InvalidMesh(format!("crease node {crease_node} does not exist")));
+        }
+        let idx = self.add_connector(connector)?;
+        self.crease_connectors.push((idx, crease_node));
+        Ok(idx)
     }
 
     fn check_node(&self, node: usize) -> Result<(), AssemblyError> {

@@ -229,9 +229,9 @@ pub struct BuiltScene {
     pub settings: RunSettings,
     /// The pattern's named node sets.
     pub node_sets: BTreeMap<String, Vec<usize>>,
-    /// Every crease TSDA the scene built, in connector order. (The scene builds crease connectors
-    /// with its own [`SceneMomentLaw`] through [`Model::add_connector`], so
-    /// [`Model::crease_connectors`] and [`System::fold_angles`] do not list them; use this.)
+    /// Every crease TSDA the scene built, in connector order (built with the scene's own
+    /// [`SceneMomentLaw`] and registered through [`Model::add_crease_connector`], so
+    /// [`Model::crease_connectors`] and [`System::fold_angles`] list them in the same order).
     pub crease_connectors: Vec<CreaseTsdaInfo>,
     /// Evaluation counters of the scene-built terms.
     pub counters: Arc<EvaluationCounters>,
@@ -442,7 +442,7 @@ pub fn build(scene: &Scene) -> Result<BuiltScene> {
                 let con = CreaseConnector::from_reference(law, slots, reference)
                     .map_err(|e| build_err(&format!("crease node {i} (segment {})", cn.segment), e))?;
                 let (stiffness, damping, rest_angle) = (con.law().spring(), con.law().damper(), con.rest_angle());
-                let connector = model.add_connector(Box::new(con)).map_err(|e| build_err("creases", e))?;
+                let connector = model.add_crease_connector(Box::new(con), i).map_err(|e| build_err("creases", e))?;
                 crease_connectors.push(CreaseTsdaInfo { connector, crease_node: i, stiffness, damping, rest_angle });
             }
             if !crease_nodes.is_empty() {
