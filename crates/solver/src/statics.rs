@@ -18,10 +18,16 @@
 //! ```
 //!
 //! and converges when **both** `‖α_i Δq_i / s‖∞ ≤ increment_tolerance` (default 1e-10, `s` the
-//! [`dof_scale`](crate::SecondOrderSystem::dof_scale)) and `‖Q(q_{i+1})‖∞ ≤ residual_tolerance ·
-//! F_ref` (default 1e-10) hold, where `F_ref = max(‖Q(q₀, 0, 1)‖∞, ‖Q(q₀, 0, 0)‖∞)` is computed once
-//! from the initial guess (the full external load for a stress-free start); if it is zero the
-//! residual tolerance is absolute. A load level whose residual already satisfies the residual test
+//! [`dof_scale`](crate::SecondOrderSystem::dof_scale)) and the residual test hold: either
+//! `‖Q(q_{i+1})‖∞ ≤ residual_tolerance · F_ref`, where `F_ref = max(‖Q(q₀, 0, 1)‖∞, ‖Q(q₀, 0, 0)‖∞)`
+//! is computed once from the initial guess (the full external load for a stress-free start; if it
+//! is zero the tolerance is absolute), or the stiffness-scaled residual
+//! `max_i |Q_i| / (|K_ii| s_i) ≤ residual_tolerance` — a displacement-like measure whose round-off
+//! floor is ε·|q|, needed when the internal forces are orders of magnitude above the load (a thin
+//! stiff sheet under a tiny payload). The line search is skipped once a full Newton step is below
+//! the increment tolerance, and when it finds no sufficient decrease the full (finite) Newton step
+//! is taken: along large rotations the linearised step stretches the sheet and the residual norm
+//! rises before Newton corrects it. A load level whose residual already satisfies the residual test
 //! is accepted without iterating (so a system in equilibrium returns at once, without a single
 //! factorization).
 //!
@@ -173,6 +179,8 @@ pub struct StaticSolver {
     zero_v: Vec<f64>,
     q_last: Vec<f64>,
     q_trial: Vec<f64>,
+    /// |K_ii| of the last factorized tangent (scale of the residual test).
+    diag_stiffness: Vec<f64>,
     dq: Vec<f64>,
     history: Vec<f64>,
 }
@@ -231,6 +239,7 @@ impl StaticSolver {
             zero_v: vec![0.0; n],
             q_last: vec![0.0; n],
             q_trial: vec![0.0; n],
+            diag_stiffness: vec![0.0; n],
             dq: vec![0.0; n],
             history: Vec::with_capacity(options.max_iterations + 1),
         })
@@ -431,7 +440,13 @@ impl StaticSolver {
             if sres.is_err() {
                 return Err(fail(NewtonFailure::SingularMatrix, it, res, increment, worst));
             }
+            // Stiffness scale of each DOF (|K_ii|, from the tangent just factorized) for the
+            // scale-aware residual test below.
+            for (i, &d) in self.layout.diag.iter().enumerate() {
+                self.diag_stiffness[i] = self.eval.stiffness[d].abs();
+            }
             let phi0 = two_norm(&self.eval.force);
+            let full_increment = (0..n).fold(0.0_f64, |m, i| m.max((self.dq[i] * self.layout.inv_scale[i]).abs()));
             let mut alpha = 1.0;
             let mut j = 0usize;
             loop {
@@ -440,12 +455,29 @@ impl StaticSolver {
                 }
                 self.evaluate(system, true, q, lambda, stats).map_err(LevelError::Other)?;
                 let phi = two_norm(&self.eval.force);
-                if ls.max_backtracks == 0 || (phi.is_finite() && phi <= (1.0 - ls.sufficient_decrease * alpha) * phi0) {
+                // At round-off level (a full step already below the increment tolerance) the
+                // residual cannot decrease further: accept the step.
+                if ls.max_backtracks == 0
+                    || full_increment <= self.options.increment_tolerance
+                    || (phi.is_finite() && phi <= (1.0 - ls.sufficient_decrease * alpha) * phi0)
+                {
                     break;
                 }
                 if j >= ls.max_backtracks {
-                    let (r, w) = inf_norm(&self.eval.force);
-                    return Err(fail(NewtonFailure::LineSearch, it, r, increment, w));
+                    // No sufficient decrease along the Newton direction: typical of large
+                    // rotations, where the linearised step stretches the sheet and the residual
+                    // norm rises before Newton corrects it. Take the full (safeguarded) Newton
+                    // step if it is finite; the iteration limit still bounds the attempt.
+                    alpha = 1.0;
+                    for i in 0..n {
+                        self.q_trial[i] = q[i] + self.dq[i];
+                    }
+                    self.evaluate(system, true, q, lambda, stats).map_err(LevelError::Other)?;
+                    if !two_norm(&self.eval.force).is_finite() {
+                        let (r, w) = inf_norm(&self.eval.force);
+                        return Err(fail(NewtonFailure::LineSearch, it, r, increment, w));
+                    }
+                    break;
                 }
                 j += 1;
                 alpha *= ls.shrink;
@@ -462,7 +494,20 @@ impl StaticSolver {
             if res.is_nan() || !increment.is_finite() {
                 return Err(fail(NewtonFailure::NonFinite, it, res, increment, worst));
             }
-            if increment <= self.options.increment_tolerance && res <= force_tol {
+            // Residual scaled by the stiffness of each DOF: a displacement-like measure whose
+            // round-off floor is ε·|q|, so the test stays meaningful when internal forces are much
+            // larger than the applied load.
+            let scaled = (0..n).fold(0.0_f64, |m, i| {
+                let k = self.diag_stiffness[i];
+                if k > 0.0 {
+                    m.max((self.eval.force[i] * self.layout.inv_scale[i] / k).abs())
+                } else {
+                    m
+                }
+            });
+            if increment <= self.options.increment_tolerance
+                && (res <= force_tol || scaled <= self.options.residual_tolerance)
+            {
                 return Ok(LevelResult { iterations: it, backtracks, residual: res, increment });
             }
         }
