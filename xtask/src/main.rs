@@ -2,9 +2,24 @@
 //!
 //! * `ci` — the checks CI runs: `cargo fmt --check`, `cargo clippy --all-targets -- -D warnings`,
 //!   and the test suite.
-//!
-//! The validation, work-precision and stress verbs arrive with their issues (#6, #7).
+//! * `validate [--quick] [--update-references]` — the paper's validation cases through the
+//!   `origami` CLI: figures in `validation/figures/` and `docs/validation.md`; `--quick` runs coarse
+//!   meshes over short spans and compares them with `validation/reference/` (exit 1 on drift);
+//!   `--update-references` regenerates those references.
+//! * `work-precision [--quick]` — error against a reference versus wall time for mesh, time step,
+//!   integrator, Newton variant and quadrature; cost against size; results appended to
+//!   `docs/performance.md` and figures in `validation/figures/`.
 use std::process::{Command, ExitCode};
+
+mod data;
+mod numerics;
+mod plot;
+mod report;
+mod runner;
+mod validate;
+mod workprec;
+
+const USAGE: &str = "usage: cargo xtask ci | validate [--quick] [--update-references] | work-precision [--quick]";
 
 fn run(args: &[&str]) -> bool {
     eprintln!("$ cargo {}", args.join(" "));
@@ -15,9 +30,22 @@ fn run(args: &[&str]) -> bool {
         .unwrap_or(false)
 }
 
+fn finish(r: Result<bool, String>) -> ExitCode {
+    match r {
+        Ok(true) => ExitCode::SUCCESS,
+        Ok(false) => ExitCode::FAILURE,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
 fn main() -> ExitCode {
-    let verb = std::env::args().nth(1);
-    match verb.as_deref() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let flags: Vec<&str> = args.iter().skip(1).map(String::as_str).collect();
+    let known = |allowed: &[&str]| flags.iter().all(|f| allowed.contains(f));
+    match args.first().map(String::as_str) {
         Some("ci") => {
             let ok = run(&["fmt", "--all", "--", "--check"])
                 && run(&["clippy", "--workspace", "--all-targets", "--", "-D", "warnings"])
@@ -28,8 +56,15 @@ fn main() -> ExitCode {
                 ExitCode::FAILURE
             }
         }
+        Some("validate") if known(&["--quick", "--update-references"]) => finish(validate::main(validate::Options {
+            quick: flags.contains(&"--quick"),
+            update_references: flags.contains(&"--update-references"),
+        })),
+        Some("work-precision") if known(&["--quick"]) => {
+            finish(workprec::main(workprec::Options { quick: flags.contains(&"--quick") }))
+        }
         other => {
-            eprintln!("usage: cargo xtask ci\n(unknown verb: {other:?})");
+            eprintln!("{USAGE}\n(unknown verb or option: {other:?} {flags:?})");
             ExitCode::from(2)
         }
     }

@@ -317,6 +317,21 @@ fn gradient_slots(model: &Model, node: usize) -> Option<[SlotRef; 2]> {
 /// Build the model of a validated scene: pattern → mesh → plates, then supports and only the
 /// effects that are on; assemble the [`System`]; resolve the probes.
 pub fn build(scene: &Scene) -> Result<BuiltScene> {
+    build_with(scene, BuildOptions::default())
+}
+
+/// Options of [`build_with`].
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct BuildOptions {
+    /// Treat the time argument of the assembled system as a static **load factor** λ: gravity
+    /// (through [`Model::set_gravity_factor`]) and every `[[loads]]` entry are scaled by λ, so a
+    /// static solve steps them in together from λ = 0 to 1. Off (default): loads are constant.
+    pub static_load_factor: bool,
+}
+
+/// [`build`] with options (e.g. load-factor scaling for a static solve).
+pub fn build_with(scene: &Scene, options: BuildOptions) -> Result<BuiltScene> {
+    let lambda = options.static_load_factor;
     let n_elements = scene.pattern.element_count();
     if n_elements > MAX_ELEMENTS {
         return Err(SceneError::Build(format!(
@@ -387,6 +402,9 @@ pub fn build(scene: &Scene) -> Result<BuiltScene> {
     if fx.gravity {
         let g = scene.gravity;
         model.set_gravity(Vec3::new(g[0], g[1], g[2])).map_err(|e| build_err("world.gravity", e))?;
+        if lambda {
+            model.set_gravity_factor(Arc::new(|t| t));
+        }
         effects.push("gravity".into());
     } else if scene.gravity_given {
         off(&mut notes, "[world] gravity".into(), "gravity");
@@ -499,17 +517,25 @@ pub fn build(scene: &Scene) -> Result<BuiltScene> {
                 match s.kind {
                     LoadKind::Force(f) => {
                         let f = Vec3::new(f[0], f[1], f[2]) * share;
-                        let h: VectorHistory = Arc::new(move |_t| {
+                        let h: VectorHistory = Arc::new(move |t| {
                             bump(&c.point_forces);
-                            f
+                            if lambda {
+                                f * t
+                            } else {
+                                f
+                            }
                         });
                         model.add_point_force(n, h).map_err(|e| build_err(&s.nodes.key, e))?;
                     }
                     LoadKind::Moment(m) => {
                         let m = Vec3::new(m[0], m[1], m[2]) * share;
-                        let h: VectorHistory = Arc::new(move |_t| {
+                        let h: VectorHistory = Arc::new(move |t| {
                             bump(&c.nodal_moments);
-                            m
+                            if lambda {
+                                m * t
+                            } else {
+                                m
+                            }
                         });
                         model.add_nodal_moment(n, h).map_err(|e| build_err(&s.nodes.key, e))?;
                     }

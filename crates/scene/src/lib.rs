@@ -48,8 +48,8 @@ mod spec;
 pub mod units;
 
 pub use build::{
-    build, BuiltScene, CounterSnapshot, CreaseTsdaInfo, EvaluationCounters, LawFamily, ResolvedProbe, RunSettings,
-    SceneMomentLaw,
+    build, build_with, BuildOptions, BuiltScene, CounterSnapshot, CreaseTsdaInfo, EvaluationCounters, LawFamily,
+    ResolvedProbe, RunSettings, SceneMomentLaw,
 };
 pub use error::{Result, SceneError};
 pub use spec::{

@@ -1,0 +1,322 @@
+//! Reading the CLI's result files (CSV, summary.json, VTU frames) and editing scene TOML.
+
+use std::path::Path;
+
+/// A CSV table of numbers with a header.
+#[derive(Clone, Debug, Default)]
+pub struct Table {
+    pub header: Vec<String>,
+    pub columns: Vec<Vec<f64>>,
+}
+
+impl Table {
+    /// Parse CSV text (numbers only after the header; empty cells and `NaN` read as NaN).
+    pub fn parse(text: &str) -> Result<Table, String> {
+        let mut lines = text.lines().filter(|l| !l.trim().is_empty());
+        let header: Vec<String> = lines.next().ok_or("empty CSV")?.split(',').map(|s| s.trim().to_string()).collect();
+        let mut columns = vec![Vec::new(); header.len()];
+        for (i, line) in lines.enumerate() {
+            let cells: Vec<&str> = line.split(',').collect();
+            if cells.len() != header.len() {
+                return Err(format!("row {} has {} cells, header has {}", i + 1, cells.len(), header.len()));
+            }
+            for (c, cell) in cells.iter().enumerate() {
+                let cell = cell.trim();
+                let v = if cell.is_empty() {
+                    f64::NAN
+                } else {
+                    cell.parse::<f64>().map_err(|e| format!("row {}, column {}: {e}", i + 1, header[c]))?
+                };
+                columns[c].push(v);
+            }
+        }
+        Ok(Table { header, columns })
+    }
+
+    pub fn read(path: &Path) -> Result<Table, String> {
+        let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+        Table::parse(&text).map_err(|e| format!("{}: {e}", path.display()))
+    }
+
+    pub fn column(&self, name: &str) -> Option<&[f64]> {
+        self.header.iter().position(|h| h == name).map(|i| self.columns[i].as_slice())
+    }
+
+    /// CSV text with shortest round-trip number formatting.
+    pub fn to_csv(&self) -> String {
+        let mut s = self.header.join(",");
+        s.push('\n');
+        let rows = self.columns.iter().map(|c| c.len()).max().unwrap_or(0);
+        for r in 0..rows {
+            let row: Vec<String> =
+                self.columns.iter().map(|c| c.get(r).map_or(String::new(), |v| format!("{v}"))).collect();
+            s.push_str(&row.join(","));
+            s.push('\n');
+        }
+        s
+    }
+}
+
+/// The parts of `summary.json` the studies use.
+#[derive(Clone, Debug, Default)]
+pub struct Summary {
+    pub status: String,
+    pub failure: Option<String>,
+    pub dof_free: usize,
+    pub plate_elements: usize,
+    pub accepted_steps: usize,
+    pub rejected_steps: usize,
+    pub newton_iterations: usize,
+    pub factorizations: usize,
+    pub final_time: f64,
+    pub wall_total: f64,
+    pub wall_assembly: f64,
+    pub wall_factorization: f64,
+    pub wall_solve: f64,
+}
+
+impl Summary {
+    pub fn parse(text: &str) -> Result<Summary, String> {
+        let v: serde_json::Value = serde_json::from_str(text).map_err(|e| format!("summary.json: {e}"))?;
+        let f = |p: &str| v.pointer(p).and_then(|x| x.as_f64()).unwrap_or(f64::NAN);
+        let u = |p: &str| v.pointer(p).and_then(|x| x.as_u64()).unwrap_or(0) as usize;
+        Ok(Summary {
+            status: v.pointer("/status").and_then(|x| x.as_str()).unwrap_or("unknown").to_string(),
+            failure: v.pointer("/failure").and_then(|x| x.as_str()).map(str::to_string),
+            dof_free: u("/dof_free"),
+            plate_elements: u("/plate_elements"),
+            accepted_steps: u("/accepted_steps"),
+            rejected_steps: u("/rejected_steps"),
+            newton_iterations: u("/newton_iterations"),
+            factorizations: u("/factorizations"),
+            final_time: f("/final_time"),
+            wall_total: f("/wall_time_s/total"),
+            wall_assembly: f("/wall_time_s/assembly"),
+            wall_factorization: f("/wall_time_s/factorization"),
+            wall_solve: f("/wall_time_s/solve"),
+        })
+    }
+}
+
+/// Points (current positions) and quad cells of one VTU frame written by the CLI.
+#[derive(Clone, Debug, Default)]
+pub struct Frame {
+    pub time: f64,
+    pub points: Vec<[f64; 3]>,
+    pub cells: Vec<[usize; 4]>,
+}
+
+fn data_array<'a>(xml: &'a str, name: &str) -> Option<&'a str> {
+    let key = format!("Name=\"{name}\"");
+    let at = xml.find(&key)?;
+    let open_end = at + xml[at..].find('>')? + 1;
+    let close = open_end + xml[open_end..].find("</DataArray>")?;
+    Some(&xml[open_end..close])
+}
+
+/// Parse the ASCII VTU the CLI writes (`Points`, `connectivity`, `TimeValue`).
+pub fn parse_vtu(xml: &str) -> Result<Frame, String> {
+    let nums = |s: &str| s.split_whitespace().map(|x| x.parse::<f64>()).collect::<Result<Vec<f64>, _>>();
+    let pts = nums(data_array(xml, "Points").ok_or("no Points array")?).map_err(|e| format!("Points: {e}"))?;
+    let conn = data_array(xml, "connectivity").ok_or("no connectivity array")?;
+    let conn: Vec<usize> =
+        conn.split_whitespace().map(|x| x.parse::<usize>()).collect::<Result<_, _>>().map_err(|e| e.to_string())?;
+    let time = data_array(xml, "TimeValue").and_then(|s| s.trim().parse::<f64>().ok()).unwrap_or(f64::NAN);
+    if pts.len() % 3 != 0 || conn.len() % 4 != 0 {
+        return Err("points or cells of the wrong size".into());
+    }
+    let points: Vec<[f64; 3]> = pts.chunks(3).map(|c| [c[0], c[1], c[2]]).collect();
+    let cells: Vec<[usize; 4]> = conn.chunks(4).map(|c| [c[0], c[1], c[2], c[3]]).collect();
+    if cells.iter().flatten().any(|&n| n >= points.len()) {
+        return Err("cell refers to a missing point".into());
+    }
+    Ok(Frame { time, points, cells })
+}
+
+/// Set `dotted.key` in a TOML table, creating intermediate tables.
+pub fn set_key(table: &mut toml::Table, dotted: &str, value: toml::Value) {
+    let mut parts: Vec<&str> = dotted.split('.').collect();
+    let last = parts.pop().unwrap_or(dotted);
+    let mut t = table;
+    for p in parts {
+        let entry = t.entry(p.to_string()).or_insert_with(|| toml::Value::Table(toml::Table::new()));
+        if !entry.is_table() {
+            *entry = toml::Value::Table(toml::Table::new());
+        }
+        t = entry.as_table_mut().expect("table");
+    }
+    t.insert(last.to_string(), value);
+}
+
+/// Remove `dotted.key` if present.
+pub fn remove_key(table: &mut toml::Table, dotted: &str) {
+    let mut parts: Vec<&str> = dotted.split('.').collect();
+    let last = parts.pop().unwrap_or(dotted);
+    let mut t = table;
+    for p in parts {
+        match t.get_mut(p).and_then(|v| v.as_table_mut()) {
+            Some(x) => t = x,
+            None => return,
+        }
+    }
+    t.remove(last);
+}
+
+/// Read a quantity from a scene value: a number, or a string "number [units]" converted to SI for
+/// the few units the studies need (s, ms, us, m, mm).
+pub fn quantity(v: &toml::Value) -> Option<f64> {
+    match v {
+        toml::Value::Float(f) => Some(*f),
+        toml::Value::Integer(i) => Some(*i as f64),
+        toml::Value::String(s) => {
+            let mut it = s.split_whitespace();
+            let x: f64 = it.next()?.parse().ok()?;
+            let unit = it.next().unwrap_or("");
+            let scale = match unit {
+                "" | "s" | "m" | "m/s^2" => 1.0,
+                "ms" | "mm" | "mm/s^2" => 1e-3,
+                "us" | "µs" | "um" => 1e-6,
+                "cm" => 1e-2,
+                _ => return None,
+            };
+            Some(x * scale)
+        }
+        _ => None,
+    }
+}
+
+/// Look up a dotted key.
+pub fn get<'a>(table: &'a toml::Table, dotted: &str) -> Option<&'a toml::Value> {
+    let mut parts = dotted.split('.').peekable();
+    let mut t = table;
+    while let Some(p) = parts.next() {
+        let v = t.get(p)?;
+        if parts.peek().is_none() {
+            return Some(v);
+        }
+        t = v.as_table()?;
+    }
+    None
+}
+
+/// The component (0, 1, 2) along which gravity acts most strongly (−Z when absent).
+pub fn vertical_axis(scene: &toml::Table) -> usize {
+    let g = get(scene, "world.gravity")
+        .and_then(|v| v.as_array())
+        .map(|a| a.iter().map(|c| quantity(c).unwrap_or(0.0)).collect::<Vec<f64>>());
+    match g {
+        Some(g) if g.len() == 3 && g.iter().any(|c| *c != 0.0) => {
+            (0..3).max_by(|&i, &j| g[i].abs().partial_cmp(&g[j].abs()).unwrap()).unwrap_or(2)
+        }
+        _ => 2,
+    }
+}
+
+/// The probe to follow: a position probe named `tip` or `marker`, else the first position probe.
+pub fn position_probe(scene: &toml::Table) -> Option<String> {
+    let probes = scene.get("probes")?.as_array()?;
+    let names: Vec<String> = probes
+        .iter()
+        .filter_map(|p| p.as_table())
+        .filter(|p| p.get("kind").and_then(|k| k.as_str()).unwrap_or("position") == "position")
+        .filter_map(|p| p.get("name").and_then(|n| n.as_str()).map(str::to_string))
+        .collect();
+    for pref in ["tip", "marker"] {
+        if names.iter().any(|n| n == pref) {
+            return Some(pref.to_string());
+        }
+    }
+    names.into_iter().next()
+}
+
+/// Vertical displacement history of `probe` (position minus its first recorded position).
+pub fn vertical_history(probes: &Table, probe: &str, axis: usize) -> Result<(Vec<f64>, Vec<f64>), String> {
+    let comp = ["x", "y", "z"][axis];
+    let t = probes.column("time").ok_or("probes.csv has no time column")?;
+    let y = probes
+        .column(&format!("{probe}.{comp}"))
+        .ok_or_else(|| format!("probes.csv has no column {probe}.{comp} (header {:?})", probes.header))?;
+    let y0 = *y.first().ok_or("probes.csv has no rows")?;
+    // Keep one sample per time (sub-steps after a rejected step could repeat a time).
+    let mut ts = Vec::with_capacity(t.len());
+    let mut ys = Vec::with_capacity(t.len());
+    for (&ti, &yi) in t.iter().zip(y) {
+        if ts.last().is_some_and(|&l: &f64| ti <= l) {
+            continue;
+        }
+        ts.push(ti);
+        ys.push(yi - y0);
+    }
+    Ok((ts, ys))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn csv_and_history() {
+        let csv = "time,tip.x,tip.y,tip.z,crease.fold_angle\n0,1,0.5,0,1.0\n0.1,1,0.4,0,1.1\n0.2,0.9,0.2,0,\n";
+        let t = Table::parse(csv).unwrap();
+        assert_eq!(t.header.len(), 5);
+        assert!(t.column("crease.fold_angle").unwrap()[2].is_nan());
+        let (ts, ys) = vertical_history(&t, "tip", 1).unwrap();
+        assert_eq!(ts, vec![0.0, 0.1, 0.2]);
+        assert!((ys[2] + 0.3).abs() < 1e-15);
+        assert!(vertical_history(&t, "nope", 1).is_err());
+        let back = Table::parse(&t.to_csv()).unwrap();
+        assert_eq!(back.columns[1], t.columns[1]);
+        assert!(Table::parse("a,b\n1\n").is_err());
+    }
+
+    #[test]
+    fn summary_fields() {
+        let s = Summary::parse(
+            r#"{"status":"completed","failure":null,"dof_free":375,"accepted_steps":10,"newton_iterations":31,
+            "factorizations":31,"final_time":0.01,"wall_time_s":{"assembly":0.5,"factorization":0.2,"solve":0.01,
+            "output":0.1,"total":1.25}}"#,
+        )
+        .unwrap();
+        assert_eq!((s.dof_free, s.accepted_steps, s.newton_iterations), (375, 10, 31));
+        assert_eq!(s.wall_total, 1.25);
+        assert!(s.failure.is_none());
+    }
+
+    #[test]
+    fn vtu_frame() {
+        let xml = r#"<VTKFile><UnstructuredGrid><FieldData>
+      <DataArray type="Float64" Name="TimeValue" NumberOfTuples="1" format="ascii">0.25</DataArray>
+    </FieldData><Piece NumberOfPoints="4" NumberOfCells="1"><Points>
+        <DataArray type="Float64" Name="Points" NumberOfComponents="3" format="ascii">
+          0 0 0 1 0 0 1 1 0 0 1 0.5
+        </DataArray></Points><Cells>
+        <DataArray type="Int64" Name="connectivity" format="ascii">
+          0 1 2 3
+        </DataArray></Cells></Piece></UnstructuredGrid></VTKFile>"#;
+        let f = parse_vtu(xml).unwrap();
+        assert_eq!(f.time, 0.25);
+        assert_eq!(f.points.len(), 4);
+        assert_eq!(f.points[3], [0.0, 1.0, 0.5]);
+        assert_eq!(f.cells, vec![[0, 1, 2, 3]]);
+    }
+
+    #[test]
+    fn scene_editing() {
+        let mut t: toml::Table = toml::from_str(
+            "[world]\ngravity = [0, \"-9.81 m/s^2\", 0]\n[integrator]\nkind='newmark'\ntime_step='0.5 ms'\n\
+             [[probes]]\nname='angle'\nkind='fold-angle'\nnodes='crease'\n[[probes]]\nname='marker'\nnodes='x'\n",
+        )
+        .unwrap();
+        assert_eq!(vertical_axis(&t), 1);
+        assert_eq!(position_probe(&t).as_deref(), Some("marker"));
+        assert_eq!(quantity(get(&t, "integrator.time_step").unwrap()), Some(0.5e-3));
+        set_key(&mut t, "integrator.rho_inf", toml::Value::Float(0.5));
+        set_key(&mut t, "sheet.gauss_order", toml::Value::Integer(5));
+        remove_key(&mut t, "integrator.kind");
+        let text = toml::to_string(&t).unwrap();
+        let back: toml::Table = toml::from_str(&text).unwrap();
+        assert_eq!(get(&back, "sheet.gauss_order").unwrap().as_integer(), Some(5));
+        assert!(get(&back, "integrator.kind").is_none());
+        assert_eq!(vertical_axis(&toml::Table::new()), 2);
+    }
+}

@@ -1,0 +1,571 @@
+//! `cargo xtask work-precision [--quick]`: error against a reference versus wall time, and cost
+//! growth with size.
+
+use crate::data;
+use crate::numerics::{self, compare};
+use crate::plot::{self, Chart, Series};
+use crate::report::{fmt_pct, fmt_s, Md};
+use crate::runner::{self, Run, Runner};
+use std::time::Instant;
+use toml::Value;
+
+pub struct Options {
+    pub quick: bool,
+}
+
+const BEGIN: &str = "<!-- BEGIN cargo xtask work-precision (generated; do not edit) -->";
+const END: &str = "<!-- END cargo xtask work-precision -->";
+
+/// The settings of one run (one point of a curve).
+#[derive(Clone, Debug)]
+struct Setting {
+    mesh: [i64; 2],
+    dt: f64,
+    integrator: Integrator,
+    newton: &'static str,
+    gauss: i64,
+    tolerance: Option<f64>,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Integrator {
+    Newmark,
+    Alpha(f64),
+}
+
+impl Setting {
+    fn label(&self, per_facet: bool) -> String {
+        let m = if per_facet {
+            format!("{}×{}/facet", self.mesh[0], self.mesh[1])
+        } else {
+            format!("{}×{}", self.mesh[0], self.mesh[1])
+        };
+        let i = match self.integrator {
+            Integrator::Newmark => "Newmark ¼,½".to_string(),
+            Integrator::Alpha(r) => format!("GA ρ∞={r}"),
+        };
+        format!("{m}, h={} ms, {i}, {} Newton, Gauss {}", self.dt * 1e3, self.newton, self.gauss)
+    }
+
+    fn apply(&self, base: &toml::Table, mesh_key: &str, duration: f64) -> toml::Table {
+        let mut s = base.clone();
+        data::set_key(&mut s, mesh_key, Value::Array(vec![Value::Integer(self.mesh[0]), Value::Integer(self.mesh[1])]));
+        data::set_key(&mut s, "integrator.time_step", Value::Float(self.dt));
+        data::set_key(&mut s, "integrator.duration", Value::Float(duration));
+        for k in ["rho_inf", "beta", "gamma", "adaptive"] {
+            data::remove_key(&mut s, &format!("integrator.{k}"));
+        }
+        match self.integrator {
+            Integrator::Newmark => data::set_key(&mut s, "integrator.kind", Value::String("newmark".into())),
+            Integrator::Alpha(r) => {
+                data::set_key(&mut s, "integrator.kind", Value::String("generalized-alpha".into()));
+                data::set_key(&mut s, "integrator.rho_inf", Value::Float(r));
+            }
+        }
+        data::set_key(&mut s, "integrator.newton", Value::String(self.newton.into()));
+        if let Some(t) = self.tolerance {
+            data::set_key(&mut s, "integrator.tolerance", Value::Float(t));
+            data::set_key(&mut s, "integrator.max_iterations", Value::Integer(60));
+        }
+        data::set_key(&mut s, "sheet.gauss_order", Value::Integer(self.gauss));
+        data::set_key(&mut s, "output.vtk", Value::Boolean(false));
+        data::remove_key(&mut s, "output.frame_interval");
+        s
+    }
+}
+
+struct WpCase {
+    key: &'static str,
+    file: &'static str,
+    title: &'static str,
+    mesh_key: &'static str,
+    per_facet: bool,
+    duration: f64,
+    reference: Setting,
+    base: Setting,
+    meshes: Vec<[i64; 2]>,
+    dts: Vec<f64>,
+    rhos: Vec<f64>,
+}
+
+fn wp_cases(quick: bool) -> Vec<WpCase> {
+    let base = |mesh: [i64; 2], dt: f64| Setting {
+        mesh,
+        dt,
+        integrator: Integrator::Alpha(0.8),
+        newton: "full",
+        gauss: 4,
+        tolerance: None,
+    };
+    let reference = |mesh: [i64; 2], dt: f64| Setting { gauss: 5, tolerance: Some(1e-12), ..base(mesh, dt) };
+    if quick {
+        return vec![WpCase {
+            key: "soft-pendulum",
+            file: "soft-pendulum.toml",
+            title: "Soft plate pendulum",
+            mesh_key: "pattern.elements",
+            per_facet: false,
+            duration: 0.02,
+            reference: reference([4, 4], 0.5e-3),
+            base: base([2, 2], 1e-3),
+            meshes: vec![[2, 2], [4, 4]],
+            dts: vec![2e-3, 1e-3],
+            rhos: vec![0.5, 0.8],
+        }];
+    }
+    let modified = |s: Setting| Setting { newton: "modified", ..s };
+    vec![
+        WpCase {
+            key: "soft-pendulum",
+            file: "soft-pendulum.toml",
+            title: "Soft plate pendulum",
+            mesh_key: "pattern.elements",
+            per_facet: false,
+            duration: 0.1,
+            reference: modified(reference([16, 16], 0.25e-3)),
+            base: modified(base([8, 8], 1e-3)),
+            meshes: vec![[2, 2], [4, 4], [8, 8], [12, 12]],
+            dts: vec![4e-3, 2e-3, 1e-3, 0.5e-3],
+            rhos: vec![0.0, 0.5, 0.8, 0.95],
+        },
+        WpCase {
+            key: "simple-fold",
+            file: "simple-fold.toml",
+            title: "Simple fold",
+            mesh_key: "pattern.elements_per_facet",
+            per_facet: true,
+            duration: 0.04,
+            reference: reference([8, 4], 0.025e-3),
+            base: base([4, 4], 0.1e-3),
+            meshes: vec![[2, 2], [4, 2], [4, 4], [8, 4]],
+            dts: vec![0.4e-3, 0.2e-3, 0.1e-3, 0.05e-3],
+            rhos: vec![0.0, 0.5, 0.8, 0.95],
+        },
+        WpCase {
+            key: "miura-2x2",
+            file: "miura-2x2.toml",
+            title: "Miura-ori 2×2 cells",
+            mesh_key: "pattern.elements_per_facet",
+            per_facet: true,
+            duration: 0.01,
+            reference: reference([4, 4], 0.025e-3),
+            base: base([2, 2], 0.1e-3),
+            meshes: vec![[1, 1], [2, 2], [3, 3], [4, 4]],
+            dts: vec![0.4e-3, 0.2e-3, 0.1e-3, 0.05e-3],
+            rhos: vec![0.0, 0.5, 0.8, 0.95],
+        },
+    ]
+}
+
+struct Point {
+    family: &'static str,
+    setting: Setting,
+    param: String,
+    err_max: f64,
+    err_rms: f64,
+    wall: f64,
+    run: Run,
+}
+
+struct CaseResult {
+    title: &'static str,
+    per_facet: bool,
+    reference: Setting,
+    ref_run: Run,
+    base: Setting,
+    duration: f64,
+    points: Vec<Point>,
+    files: Vec<String>,
+}
+
+fn run_case(runner: &mut Runner, c: &WpCase) -> Result<CaseResult, String> {
+    let (base_scene, _) = runner::base_scene(c.file)?;
+    let probe = data::position_probe(&base_scene).ok_or_else(|| format!("{}: no position probe", c.key))?;
+    let axis = data::vertical_axis(&base_scene);
+    eprintln!("work-precision {}: reference {}", c.key, c.reference.label(c.per_facet));
+    let ref_run =
+        runner.run(&format!("wp-{}-reference", c.key), &c.reference.apply(&base_scene, c.mesh_key, c.duration))?;
+    let (rt, ry) = ref_run.vertical(&probe, axis)?;
+    let mut plan: Vec<(&'static str, Setting, String)> = Vec::new();
+    for &m in &c.meshes {
+        plan.push(("mesh", Setting { mesh: m, ..c.base.clone() }, format!("{}×{}", m[0], m[1])));
+    }
+    for &dt in &c.dts {
+        plan.push(("time step", Setting { dt, ..c.base.clone() }, format!("h={} ms", dt * 1e3)));
+    }
+    plan.push(("integrator", Setting { integrator: Integrator::Newmark, ..c.base.clone() }, "Newmark".into()));
+    for &r in &c.rhos {
+        plan.push(("integrator", Setting { integrator: Integrator::Alpha(r), ..c.base.clone() }, format!("ρ∞={r}")));
+    }
+    for n in ["full", "modified"] {
+        plan.push(("Newton", Setting { newton: n, ..c.base.clone() }, n.to_string()));
+    }
+    for g in [3, 4, 5] {
+        plan.push(("quadrature", Setting { gauss: g, ..c.base.clone() }, format!("{g}×{g}")));
+    }
+    let mut points = Vec::new();
+    let total = plan.len();
+    for (i, (family, s, param)) in plan.into_iter().enumerate() {
+        eprint!("  [{}/{}] {family} {param}:", i + 1, total);
+        match runner
+            .run(&format!("wp-{}-{}", c.key, s.label(c.per_facet)), &s.apply(&base_scene, c.mesh_key, c.duration))
+        {
+            Ok(run) => {
+                let (t, y) = run.vertical(&probe, axis)?;
+                let d = compare(&t, &y, &rt, &ry);
+                points.push(Point {
+                    family,
+                    setting: s,
+                    param,
+                    err_max: d.max_pct(),
+                    err_rms: d.rms_pct(),
+                    wall: run.wall_time(),
+                    run,
+                });
+            }
+            Err(e) => eprintln!("  skipped: {e}"),
+        }
+    }
+    // Figure: one curve per family.
+    let mut series = Vec::new();
+    for fam in ["mesh", "time step", "integrator", "Newton", "quadrature"] {
+        let pts: Vec<(f64, f64)> =
+            points.iter().filter(|p| p.family == fam).map(|p| (p.wall, p.err_max.max(1e-6))).collect();
+        if !pts.is_empty() {
+            series.push(Series::marked(fam, pts));
+        }
+    }
+    let fig = runner::root().join("validation").join("figures").join(format!("work-precision-{}", c.key));
+    let title = format!("{}: work-precision (reference {})", c.title, c.reference.label(c.per_facet));
+    let files = plot::chart(
+        &fig,
+        &Chart {
+            title: &format!("{}: error vs wall time", c.title),
+            x_label: "wall time of the run (s)",
+            y_label: "max |Δ tip| to reference (% of range)",
+            log_x: true,
+            log_y: true,
+            guides: vec![(1.0, "1 %".into()), (0.1, "0.1 %".into())],
+        },
+        &series,
+    )
+    .unwrap_or_else(|e| {
+        eprintln!("warning: {title}: {e}");
+        Vec::new()
+    });
+    Ok(CaseResult {
+        title: c.title,
+        per_facet: c.per_facet,
+        reference: c.reference.clone(),
+        ref_run,
+        base: c.base.clone(),
+        duration: c.duration,
+        points,
+        files,
+    })
+}
+
+struct ScalePoint {
+    cells: i64,
+    dof: usize,
+    elements: usize,
+    steps: usize,
+    per_step: f64,
+    per_step_total: f64,
+    rss_mb: Option<f64>,
+}
+
+fn scaling(runner: &mut Runner, quick: bool) -> Result<Vec<ScalePoint>, String> {
+    let (base, _) = runner::base_scene("miura-2x2.toml")?;
+    let cells: Vec<i64> = if quick { vec![2, 4] } else { vec![2, 4, 8, 16] };
+    let steps = 4;
+    let dt = 0.1e-3;
+    let mut out = Vec::new();
+    for n in cells {
+        let mut s = base.clone();
+        data::set_key(&mut s, "pattern.cells", Value::Array(vec![Value::Integer(n), Value::Integer(n)]));
+        data::set_key(&mut s, "pattern.elements_per_facet", Value::Array(vec![Value::Integer(1), Value::Integer(1)]));
+        let kind = data::get(&s, "integrator.kind").and_then(|v| v.as_str()).unwrap_or("generalized-alpha").to_string();
+        if kind == "static" {
+            data::set_key(&mut s, "integrator.load_steps", Value::Integer(steps));
+        } else {
+            data::set_key(&mut s, "integrator.time_step", Value::Float(dt));
+            data::set_key(&mut s, "integrator.duration", Value::Float(dt * steps as f64));
+            data::set_key(&mut s, "integrator.adaptive", Value::Boolean(false));
+        }
+        data::set_key(&mut s, "output.vtk", Value::Boolean(false));
+        data::remove_key(&mut s, "output.frame_interval");
+        eprint!("  scaling: {n}×{n} cells:");
+        let run = runner.run(&format!("scale-miura-{n}x{n}"), &s)?;
+        let sm = &run.summary;
+        let steps = sm.accepted_steps.max(1);
+        let stepping = sm.wall_assembly + sm.wall_factorization.max(0.0) + sm.wall_solve.max(0.0);
+        out.push(ScalePoint {
+            cells: n,
+            dof: sm.dof_free,
+            elements: sm.plate_elements,
+            steps: sm.accepted_steps,
+            per_step: stepping / steps as f64,
+            per_step_total: run.wall_time() / steps as f64,
+            rss_mb: run.peak_rss_kb.map(|k| k as f64 / 1024.0),
+        });
+    }
+    Ok(out)
+}
+
+fn splice(doc: &str, section: &str) -> String {
+    let block = format!("{BEGIN}\n{section}{END}\n");
+    match (doc.find(BEGIN), doc.find(END)) {
+        (Some(a), Some(b)) if b > a => {
+            format!("{}{}{}", &doc[..a], block, doc[b + END.len()..].trim_start_matches('\n'))
+        }
+        _ => format!("{}\n{}", doc.trim_end_matches('\n').to_string() + "\n", block),
+    }
+}
+
+pub fn main(opts: Options) -> Result<bool, String> {
+    let start = Instant::now();
+    let bin = runner::build_cli()?;
+    let work = runner::target_dir().join("xtask-work").join(if opts.quick { "wp-quick" } else { "work-precision" });
+    let mut runner = Runner::new(bin, work)?;
+    let mut results = Vec::new();
+    for c in wp_cases(opts.quick) {
+        match run_case(&mut runner, &c) {
+            Ok(r) => results.push(r),
+            Err(e) => eprintln!("error: work-precision {}: {e}", c.key),
+        }
+        eprintln!("  … {:.0} s elapsed", start.elapsed().as_secs_f64());
+    }
+    let scale = scaling(&mut runner, opts.quick).unwrap_or_else(|e| {
+        eprintln!("error: scaling study: {e}");
+        Vec::new()
+    });
+
+    let mut md = Md::default();
+    md.h2("Work-precision (`cargo xtask work-precision`)");
+    md.line(&format!(
+        "Generated — do not edit; rerun `cargo xtask work-precision`{}. Commit `{}`, {}, machine: {}. \
+         Every point is one `origami run` of a scene from `validation/scenes/` with one setting changed from a \
+         base setting; the error is the max-norm difference of the probe's vertical-displacement history to a \
+         reference run (finest mesh, smallest step, Gauss 5×5, Newton tolerance 1e-12), in % of the reference \
+         history's range, on each run's own output times. Wall time is the CLI's total for the run \
+         (summary.json), including setup and output; `CPU (child)` is the child's user + system time from \
+         `/usr/bin/time -v`, a cross-check when the machine was shared with other jobs.",
+        if opts.quick { " (this is the --quick version: tiny spans, not for decisions)" } else { "" },
+        runner::commit(),
+        runner::today(),
+        runner::machine()
+    ));
+    md.blank();
+    let mut recs = Vec::new();
+    for r in &results {
+        md.h3(&format!("{} — first {} s", r.title, r.duration));
+        md.line(&format!(
+            "Reference: {} ({} free DOF, {} wall). Base setting (the point every curve passes through): {}.",
+            r.reference.label(r.per_facet),
+            r.ref_run.summary.dof_free,
+            fmt_s(r.ref_run.wall_time()),
+            r.base.label(r.per_facet)
+        ));
+        md.blank();
+        for f in r.files.iter().filter(|f| f.ends_with(".png")) {
+            let name = std::path::Path::new(f).file_name().map(|n| n.to_string_lossy().to_string()).unwrap_or_default();
+            md.line(&format!("![{name}](../validation/figures/{name})"));
+            md.blank();
+        }
+        let rows: Vec<Vec<String>> = r
+            .points
+            .iter()
+            .map(|p| {
+                let s = &p.run.summary;
+                vec![
+                    p.family.to_string(),
+                    p.param.clone(),
+                    s.dof_free.to_string(),
+                    format!("{} ({})", s.accepted_steps, s.rejected_steps),
+                    s.newton_iterations.to_string(),
+                    s.factorizations.to_string(),
+                    fmt_s(p.wall),
+                    p.run.cpu_s.map_or("n/a".into(), fmt_s),
+                    fmt_pct(p.err_max),
+                    fmt_pct(p.err_rms),
+                ]
+            })
+            .collect();
+        md.table(
+            &[
+                "curve",
+                "setting",
+                "free DOF",
+                "steps (rejected)",
+                "Newton its",
+                "factorizations",
+                "wall",
+                "max error",
+                "RMS error",
+            ],
+            &rows,
+        );
+        let mut line = String::from("**Cheapest settings** (smallest wall time among the runs above): ");
+        for target in [1.0, 0.1] {
+            match numerics::cheapest(&r.points, |p| p.wall, |p| p.err_max, target) {
+                Some(p) => {
+                    line += &format!(
+                        "for {} — {} ({} error, {}); ",
+                        fmt_pct(target),
+                        p.setting.label(r.per_facet),
+                        fmt_pct(p.err_max),
+                        fmt_s(p.wall)
+                    );
+                    recs.push((r.title, target, p.setting.label(r.per_facet), p.err_max, p.wall));
+                }
+                None => line += &format!("for {} — none of these runs reaches it; ", fmt_pct(target)),
+            }
+        }
+        // Per-family observations.
+        let fam = |f: &str| r.points.iter().filter(|p| p.family == f).collect::<Vec<_>>();
+        let full = fam("Newton").into_iter().find(|p| p.setting.newton == "full");
+        let modi = fam("Newton").into_iter().find(|p| p.setting.newton == "modified");
+        if let (Some(a), Some(b)) = (full, modi) {
+            line += &format!(
+                "modified Newton takes {} against {} for full Newton ({:.2}×) with errors {} vs {}; ",
+                fmt_s(b.wall),
+                fmt_s(a.wall),
+                a.wall / b.wall,
+                fmt_pct(b.err_max),
+                fmt_pct(a.err_max)
+            );
+        }
+        let q = fam("quadrature");
+        if q.len() == 3 {
+            line += &format!(
+                "Gauss 3×3/4×4/5×5: errors {} / {} / {}, wall {} / {} / {}.",
+                fmt_pct(q[0].err_max),
+                fmt_pct(q[1].err_max),
+                fmt_pct(q[2].err_max),
+                fmt_s(q[0].wall),
+                fmt_s(q[1].wall),
+                fmt_s(q[2].wall)
+            );
+        }
+        md.line(&line);
+        md.blank();
+    }
+
+    if !scale.is_empty() {
+        md.h3("Cost against size: Miura-ori n×n cells (1 element per facet, 4 steps)");
+        let dofs: Vec<f64> = scale.iter().map(|s| s.dof as f64).collect();
+        let t_fit = numerics::loglog_fit(&dofs, &scale.iter().map(|s| s.per_step).collect::<Vec<_>>());
+        let m_fit = numerics::loglog_fit(&dofs, &scale.iter().filter_map(|s| s.rss_mb).collect::<Vec<_>>())
+            .filter(|_| scale.iter().all(|s| s.rss_mb.is_some()));
+        let rows: Vec<Vec<String>> = scale
+            .iter()
+            .map(|s| {
+                vec![
+                    format!("{0}×{0}", s.cells),
+                    s.elements.to_string(),
+                    s.dof.to_string(),
+                    s.steps.to_string(),
+                    fmt_s(s.per_step),
+                    fmt_s(s.per_step_total),
+                    s.rss_mb.map_or("n/a".into(), |m| format!("{m:.0} MB")),
+                ]
+            })
+            .collect();
+        md.table(
+            &[
+                "cells",
+                "elements",
+                "free DOF",
+                "steps",
+                "time / step (assembly + factorization + solve)",
+                "wall / step (incl. setup)",
+                "peak RSS",
+            ],
+            &rows,
+        );
+        md.line(&format!(
+            "Least-squares fits on log-log axes over all {} sizes: time per step ∝ DOF^{}{}. Peak RSS from \
+             `/usr/bin/time -v` (the child's maximum resident set size).",
+            scale.len(),
+            t_fit.map_or("?".into(), |f| format!("{:.2}", f.0)),
+            m_fit.map_or(String::new(), |f| format!(", peak RSS ∝ DOF^{:.2}", f.0))
+        ));
+        md.blank();
+        let series = vec![
+            Series::marked("time per step (s)", scale.iter().map(|s| (s.dof as f64, s.per_step)).collect()),
+            Series::marked(
+                "peak RSS (GB)",
+                scale.iter().filter_map(|s| s.rss_mb.map(|m| (s.dof as f64, m / 1024.0))).collect(),
+            ),
+        ];
+        let fig = runner::root().join("validation").join("figures").join("scaling-miura");
+        if let Ok(files) = plot::chart(
+            &fig,
+            &Chart {
+                title: "Miura-ori n×n cells: cost against size",
+                x_label: "free DOF",
+                y_label: "time per step (s) / peak RSS (GB)",
+                log_x: true,
+                log_y: true,
+                guides: Vec::new(),
+            },
+            &series,
+        ) {
+            for f in files.iter().filter(|f| f.ends_with(".png")) {
+                let name =
+                    std::path::Path::new(f).file_name().map(|n| n.to_string_lossy().to_string()).unwrap_or_default();
+                md.line(&format!("![{name}](../validation/figures/{name})"));
+                md.blank();
+            }
+        }
+    }
+
+    md.h3("Recommended settings (from the data above)");
+    if recs.is_empty() {
+        md.line("No case produced results.");
+    } else {
+        md.table(
+            &["case", "target", "cheapest setting measured", "its error", "wall"],
+            &recs
+                .iter()
+                .map(|r| vec![r.0.to_string(), fmt_pct(r.1), r.2.clone(), fmt_pct(r.3), fmt_s(r.4)])
+                .collect::<Vec<_>>(),
+        );
+        md.line(
+            "These are the cheapest *measured* points, one setting changed at a time from the base; a combination \
+             not run here (e.g. a coarser mesh with a larger step) may be cheaper still. A 1 % answer is \
+             what a template should default to.",
+        );
+    }
+    md.blank();
+    md.line(&format!(
+        "_{} runs, {:.0} s of simulation wall time, {:.0} s in all._",
+        runner.total_runs,
+        runner.total_wall,
+        start.elapsed().as_secs_f64()
+    ));
+    md.blank();
+    let path = runner::root().join("docs").join("performance.md");
+    let doc = std::fs::read_to_string(&path).unwrap_or_else(|_| "# Performance\n".into());
+    std::fs::write(&path, splice(&doc, md.text())).map_err(|e| e.to_string())?;
+    println!("wrote {} ({:.0} s)", path.display(), start.elapsed().as_secs_f64());
+    Ok(!results.is_empty())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn splice_replaces_only_the_generated_block() {
+        let doc = "# Performance\n\n## Element\n\ntext\n";
+        let a = splice(doc, "one\n");
+        assert!(a.starts_with(doc) && a.contains("one\n") && a.ends_with(&format!("{END}\n")));
+        let b = splice(&a, "two\n");
+        assert!(b.starts_with(doc) && b.contains("two\n") && !b.contains("one\n"));
+        assert_eq!(b.matches(BEGIN).count(), 1);
+        let c = splice(&format!("{b}\n## Later\n"), "three\n");
+        assert!(c.contains("## Later") && c.contains("three"));
+    }
+}
