@@ -12,6 +12,9 @@ const NONE: u32 = u32::MAX;
 /// Elements evaluated in parallel between two serial scatter passes. Large enough to amortise
 /// rayon's scheduling, small enough to keep the local buffers (≈ 11 kB per plate) in cache.
 const CHUNK: usize = 256;
+/// Below this many elements in a chunk, waking rayon's workers costs more than it saves (an
+/// 8-element fold evaluates in ~30 µs serially); such chunks run on the calling thread.
+const PARALLEL_MIN: usize = 32;
 
 /// Local buffers of one element or connector evaluation (reused across calls: no allocation).
 #[derive(Default)]
@@ -459,7 +462,7 @@ impl System {
                     el.element.internal_force(&local.e[..n], &mut local.f[..n]);
                 }
             };
-            if *parallel {
+            if *parallel && end - start >= PARALLEL_MIN {
                 locals[..end - start].par_iter_mut().zip(elements[start..end].par_iter()).for_each(work);
             } else {
                 locals[..end - start].iter_mut().zip(elements[start..end].iter()).for_each(work);

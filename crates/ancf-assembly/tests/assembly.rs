@@ -126,8 +126,12 @@ impl ancf_assembly::PrescribedMotion for Ramp {
 /// A small folded sheet with every kind of contribution: clamped and pinned supports, point
 /// masses, gravity, crease springs + dampers + actuator, a point force and a nodal moment.
 fn loaded_fold(terms: PlateTerms) -> System {
+    loaded_fold_mesh(terms, [2, 2])
+}
+
+fn loaded_fold_mesh(terms: PlateTerms, elements: [usize; 2]) -> System {
     let settings = PlateSettings { terms, ..Default::default() };
-    let (mut model, pm) = fold_model(60.0, [2, 2], settings);
+    let (mut model, pm) = fold_model(60.0, elements, settings);
     model.add_crease_tsdas(&springs(0.3, Actuation::Constant(-0.05))).unwrap();
     for &n in pm.set("top-edge").unwrap() {
         model.support(n, SupportKind::Clamped).unwrap();
@@ -185,7 +189,9 @@ fn stress_free_reference_has_zero_generalized_force_without_loads() {
 
 #[test]
 fn parallel_assembly_equals_serial_assembly() {
-    let system = loaded_fold(PlateTerms::default());
+    // 2 × 4×4 = 32 elements: large enough for the parallel path (small chunks run serially).
+    let system = loaded_fold_mesh(PlateTerms::default(), [4, 4]);
+    assert_eq!(system.model().elements().len(), 32);
     let (q, v) = perturbed(&system, 9, 0.05);
     let nnz = system.row_idx().len();
     let mut results = Vec::new();
