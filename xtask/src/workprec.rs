@@ -401,6 +401,7 @@ pub fn main(opts: Options) -> Result<bool, String> {
                 "Newton its",
                 "factorizations",
                 "wall",
+                "CPU (child)",
                 "max error",
                 "RMS error",
             ],
