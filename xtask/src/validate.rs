@@ -431,9 +431,8 @@ fn quick_scene(base: &toml::Table, case: &Case, m: [i64; 2]) -> toml::Table {
 }
 
 fn read_tolerances() -> Vec<(String, String, f64)> {
-    let Ok(t) = Table::read(&reference_dir().join("quick-tolerances.csv")) else { return Vec::new() };
-    let _ = t;
-    // case,column,observed_max_pct,tolerance_max_pct (first two are text: parse by hand)
+    // case,column,observed_max_pct,tolerance_max_pct (first two are text: parse by hand; a missing
+    // file gives no tolerances, so every comparison reports NaN and fails)
     let text = std::fs::read_to_string(reference_dir().join("quick-tolerances.csv")).unwrap_or_default();
     text.lines()
         .skip(1)
