@@ -9,6 +9,8 @@
 //! * `work-precision [--quick]` — error against a reference versus wall time for mesh, time step,
 //!   integrator, Newton variant and quadrature; cost against size; results appended to
 //!   `docs/performance.md` and figures in `validation/figures/`.
+//! * `stress` — the numerical-stability stress scenes of `validation/stress/`; every criterion is
+//!   evaluated from the runs and `docs/robustness.md` is written (exit 1 if one fails).
 use std::process::{Command, ExitCode};
 
 mod data;
@@ -16,10 +18,12 @@ mod numerics;
 mod plot;
 mod report;
 mod runner;
+mod stress;
 mod validate;
 mod workprec;
 
-const USAGE: &str = "usage: cargo xtask ci | validate [--quick] [--update-references] | work-precision [--quick]";
+const USAGE: &str =
+    "usage: cargo xtask ci | validate [--quick] [--update-references] | work-precision [--quick] | stress";
 
 fn run(args: &[&str]) -> bool {
     eprintln!("$ cargo {}", args.join(" "));
@@ -63,6 +67,7 @@ fn main() -> ExitCode {
         Some("work-precision") if known(&["--quick"]) => {
             finish(workprec::main(workprec::Options { quick: flags.contains(&"--quick") }))
         }
+        Some("stress") if flags.is_empty() => finish(stress::main()),
         other => {
             eprintln!("{USAGE}\n(unknown verb or option: {other:?} {flags:?})");
             ExitCode::from(2)

@@ -1,0 +1,530 @@
+//! `cargo xtask stress`: the numerical-stability stress scenes of `validation/stress/` through the
+//! release CLI; every criterion is evaluated from the run's files and `docs/robustness.md` is
+//! written from the results (fast variants of the same cases: `crates/origami-cli/tests/stress.rs`).
+
+use crate::data::{self, Table};
+use crate::report::Md;
+use crate::runner;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::time::Instant;
+
+/// One run of the CLI (successful or not).
+struct Out {
+    dir: PathBuf,
+    code: Option<i32>,
+    stderr: String,
+    wall: f64,
+    summary: serde_json::Value,
+}
+
+impl Out {
+    fn table(&self, name: &str) -> Result<Table, String> {
+        Table::read(&self.dir.join(name))
+    }
+    fn col(&self, file: &str, name: &str) -> Result<Vec<f64>, String> {
+        let t = self.table(file)?;
+        t.column(name).map(<[f64]>::to_vec).ok_or_else(|| format!("{}: no column {name}", self.dir.display()))
+    }
+    fn completed(&self) -> bool {
+        self.code == Some(0) && self.summary["status"] == "completed"
+    }
+    fn status(&self) -> String {
+        format!(
+            "{} ({} steps, {} rejected)",
+            self.summary["status"].as_str().unwrap_or("no summary"),
+            self.summary["accepted_steps"],
+            self.summary["rejected_steps"]
+        )
+    }
+}
+
+struct Ctx {
+    bin: PathBuf,
+    work: PathBuf,
+    counter: usize,
+}
+
+impl Ctx {
+    fn run(&mut self, label: &str, scene: &toml::Table) -> Result<Out, String> {
+        self.counter += 1;
+        let dir = self.work.join(format!("{:02}-{label}", self.counter));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+        let path = dir.join("scene.toml");
+        let text = toml::to_string(scene).map_err(|e| format!("{label}: {e}"))?;
+        std::fs::write(&path, text).map_err(|e| format!("{}: {e}", path.display()))?;
+        let out = dir.join("out");
+        eprint!("  run {label} … ");
+        let start = Instant::now();
+        let o = Command::new(&self.bin)
+            .arg("run")
+            .arg(&path)
+            .arg("--out")
+            .arg(&out)
+            .arg("--quiet")
+            .output()
+            .map_err(|e| format!("cannot run {}: {e}", self.bin.display()))?;
+        let wall = start.elapsed().as_secs_f64();
+        let summary = std::fs::read_to_string(out.join("summary.json"))
+            .ok()
+            .and_then(|t| serde_json::from_str(&t).ok())
+            .unwrap_or(serde_json::Value::Null);
+        let r = Out {
+            dir: out,
+            code: o.status.code(),
+            stderr: String::from_utf8_lossy(&o.stderr).into_owned(),
+            wall,
+            summary,
+        };
+        eprintln!("{} in {wall:.1} s", r.status());
+        Ok(r)
+    }
+}
+
+fn scene(name: &str) -> Result<toml::Table, String> {
+    let path = runner::root().join("validation").join("stress").join(name);
+    let text = std::fs::read_to_string(&path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+    toml::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))
+}
+
+fn num(v: f64) -> toml::Value {
+    toml::Value::Float(v)
+}
+
+/// Energy columns: (total_balance, mechanical, actuator_work, scale).
+struct Energy {
+    balance: Vec<f64>,
+    mechanical: Vec<f64>,
+    work: Vec<f64>,
+    scale: f64,
+}
+
+fn energy(o: &Out) -> Result<Energy, String> {
+    let t = o.table("energy.csv")?;
+    let c = |n: &str| t.column(n).map(<[f64]>::to_vec).ok_or_else(|| format!("energy.csv: no {n}"));
+    let (k, m, b, cr, g) = (c("kinetic")?, c("membrane")?, c("bending")?, c("crease")?, c("gravity")?);
+    let mechanical = (0..k.len()).map(|i| k[i] + m[i] + b[i] + cr[i] + g[i]).collect();
+    let scale = g.iter().chain(&k).fold(0.0f64, |a, v| a.max(v.abs()));
+    Ok(Energy { balance: c("total_balance")?, mechanical, work: c("actuator_work")?, scale })
+}
+
+fn max_drift(x: &[f64]) -> f64 {
+    x.iter().fold(0.0f64, |a, v| a.max((v - x[0]).abs()))
+}
+
+fn growth(e: &Energy) -> f64 {
+    (0..e.mechanical.len()).map(|i| e.mechanical[i] - e.mechanical[0] - e.work[i]).fold(f64::NEG_INFINITY, f64::max)
+}
+
+fn max_jump(x: &[f64]) -> f64 {
+    x.windows(2).map(|w| (w[1] - w[0]).abs()).fold(0.0, f64::max)
+}
+
+/// A table row: case, criterion, result (PASS/FAIL + numbers), wall time.
+struct Row {
+    case: String,
+    criterion: String,
+    pass: bool,
+    result: String,
+    wall: f64,
+}
+
+fn row(rows: &mut Vec<Row>, case: &str, criterion: &str, pass: bool, result: String, wall: f64) {
+    eprintln!("    {} {case}: {criterion}: {result}", if pass { "PASS" } else { "FAIL" });
+    rows.push(Row { case: case.into(), criterion: criterion.into(), pass, result, wall });
+}
+
+fn not_completed(rows: &mut Vec<Row>, case: &str, o: &Out) {
+    let why = o.summary["failure"]
+        .as_str()
+        .map(str::to_string)
+        .unwrap_or_else(|| o.stderr.lines().next().unwrap_or("").to_string());
+    let drift = energy(o)
+        .ok()
+        .filter(|e| e.balance.len() > 1 && e.scale > 0.0)
+        .map(|e| format!("; before it, max |Δ total_balance| = {:.2e} × scale", max_drift(&e.balance) / e.scale))
+        .unwrap_or_default();
+    row(rows, case, "run completes", false, format!("{}: {why}{drift}", o.status()), o.wall);
+}
+
+fn through_flat(ctx: &mut Ctx, rows: &mut Vec<Row>) -> Result<(), String> {
+    let case = "1 through flat";
+    let s = scene("through-flat.toml")?;
+    let o = ctx.run("through-flat", &s)?;
+    if !o.completed() {
+        not_completed(rows, case, &o);
+        return Ok(());
+    }
+    let th = o.col("probes.csv", "crease.fold_angle")?;
+    let t = o.col("probes.csv", "time")?;
+    let neg = th.iter().position(|&a| a < 0.0);
+    let back = neg.is_some_and(|i| th[i..].iter().any(|&a| a > 0.0));
+    let min = th.iter().cloned().fold(f64::INFINITY, f64::min);
+    row(
+        rows,
+        case,
+        "fold angle changes sign and comes back",
+        neg.is_some() && back,
+        format!("min θ = {:.2}°, back through flat: {back}", min.to_degrees()),
+        o.wall,
+    );
+    let dt = t[1] - t[0];
+    let bound = 2.0 * (2.0 * 9.81 * (1.0 - 20f64.to_radians().cos()) / 0.020).sqrt() * dt;
+    let jump = max_jump(&th);
+    row(rows, case, "row-to-row |Δθ| ≤ 2·θ̇max·Δt", jump <= bound, format!("{jump:.3e} rad ≤ {bound:.3e}"), 0.0);
+    let e = energy(&o)?;
+    let d = max_drift(&e.balance) / e.scale;
+    row(
+        rows,
+        case,
+        "|Δ total_balance| ≤ 1e-4 × scale (Newmark, undamped)",
+        d <= 1e-4,
+        format!("{d:.2e} × scale ({:.2e} J)", e.scale),
+        0.0,
+    );
+    // The paper's 0.127 mm sheet (t/w = 6.35e-3), same scene at 0.1 ms; halvings capped at 3 to
+    // bound the cost of a blow-up.
+    let case = "1 through flat (0.127 mm sheet)";
+    let mut thin = s.clone();
+    data::set_key(&mut thin, "sheet.thickness", "0.127 mm".into());
+    data::set_key(&mut thin, "integrator.time_step", "0.1 ms".into());
+    data::set_key(&mut thin, "integrator.max_step_halvings", toml::Value::Integer(3));
+    let o = ctx.run("through-flat-0.127mm", &thin)?;
+    if !o.completed() {
+        not_completed(rows, case, &o);
+        return Ok(());
+    }
+    let th = o.col("probes.csv", "crease.fold_angle")?;
+    let e = energy(&o)?;
+    let d = max_drift(&e.balance) / e.scale;
+    let min = th.iter().cloned().fold(f64::INFINITY, f64::min);
+    row(
+        rows,
+        case,
+        "changes sign; |Δ total_balance| ≤ 1e-4 × scale",
+        min < 0.0 && d <= 1e-4,
+        format!("{}; min θ {:.2}°, drift {d:.2e} × scale", o.status(), min.to_degrees()),
+        o.wall,
+    );
+    Ok(())
+}
+
+fn nearly_closed(ctx: &mut Ctx, rows: &mut Vec<Row>) -> Result<(), String> {
+    let case = "2 nearly closed";
+    let o = ctx.run("nearly-closed", &scene("nearly-closed.toml")?)?;
+    if !o.completed() {
+        not_completed(rows, case, &o);
+        return Ok(());
+    }
+    let th = o.col("probes.csv", "crease.fold_angle")?;
+    let pi = std::f64::consts::PI;
+    let inside = th.iter().all(|&a| a > 0.0 && a < pi);
+    let (max, min) = th.iter().fold((f64::MIN, f64::MAX), |(a, b), &v| (a.max(v), b.min(v)));
+    let mut peak = th[0];
+    let mut fallback = 0.0f64;
+    for &a in &th {
+        peak = peak.max(a);
+        fallback = fallback.max(peak - a);
+    }
+    let jump = max_jump(&th);
+    let last = *th.last().unwrap_or(&f64::NAN);
+    row(
+        rows,
+        case,
+        "θ in (0, π), falls back < 5°, jump < 0.2 rad",
+        inside && fallback < 5f64.to_radians() && jump < 0.2,
+        format!(
+            "θ in [{:.2}°, {:.2}°], fall-back {:.2}°, jump {jump:.3} rad",
+            min.to_degrees(),
+            max.to_degrees(),
+            fallback.to_degrees()
+        ),
+        o.wall,
+    );
+    row(rows, case, "final θ > 170°", last > 170f64.to_radians(), format!("{:.2}°", last.to_degrees()), 0.0);
+    Ok(())
+}
+
+fn thin_stiff(ctx: &mut Ctx, rows: &mut Vec<Row>) -> Result<(), String> {
+    let case = "3 thin and stiff";
+    let base = scene("thin-stiff.toml")?;
+    let mut conds = Vec::new();
+    for ratio in [1e-2, 1e-3, 1e-4] {
+        let mut drops = Vec::new();
+        let mut info = Vec::new();
+        let mut wall = 0.0;
+        let mut ok = true;
+        for n in [2i64, 4] {
+            let mut s = base.clone();
+            data::set_key(&mut s, "sheet.thickness", num(ratio * 0.020));
+            data::set_key(&mut s, "pattern.elements_per_facet", toml::Value::Array(vec![n.into(), n.into()]));
+            let o = ctx.run(&format!("thin-{ratio:e}-{n}x{n}"), &s)?;
+            wall += o.wall;
+            if !o.completed() {
+                not_completed(rows, case, &o);
+                ok = false;
+                continue;
+            }
+            let c = o.summary["condition_estimate"].as_f64().unwrap_or(f64::NAN);
+            if n == 4 {
+                conds.push(c);
+            }
+            let z = o.col("probes.csv", "marker.z")?;
+            drops.push(z.last().unwrap_or(&f64::NAN) - z[0]);
+            info.push(format!("{n}×{n}: {}, cond {c:.2e}", o.status()));
+        }
+        if !ok || drops.len() < 2 {
+            continue;
+        }
+        let diff = (drops[1] - drops[0]).abs() / drops[1].abs();
+        row(
+            rows,
+            case,
+            &format!("t/w = {ratio:.0e}: completed, meshes agree within 10 %"),
+            diff < 0.1 && drops[1] < 0.0,
+            format!(
+                "{}; drop {:.4} mm vs {:.4} mm, difference {:.2} %",
+                info.join("; "),
+                drops[0] * 1e3,
+                drops[1] * 1e3,
+                diff * 100.0
+            ),
+            wall,
+        );
+    }
+    let grows = conds.len() == 3 && conds.iter().all(|c| c.is_finite()) && conds.windows(2).all(|w| w[1] > w[0]);
+    let list: Vec<String> = conds.iter().map(|c| format!("{c:.2e}")).collect();
+    row(rows, case, "condition estimate finite, grows with slenderness (4×4)", grows, list.join(" < "), 0.0);
+    Ok(())
+}
+
+fn large_steps(ctx: &mut Ctx, rows: &mut Vec<Row>, file: &str, label: &str, case: &str) -> Result<(), String> {
+    let base = scene(file)?;
+    let dt = data::get(&base, "integrator.time_step").and_then(data::quantity).ok_or("no time_step")?;
+    let mut runs = Vec::new();
+    for k in [1.0, 10.0, 100.0] {
+        let mut s = base.clone();
+        data::set_key(&mut s, "integrator.time_step", num(dt * k));
+        let o = ctx.run(&format!("{label}-{k}x"), &s)?;
+        if !o.completed() {
+            not_completed(rows, case, &o);
+            continue;
+        }
+        let e = energy(&o)?;
+        let g = growth(&e) / e.scale;
+        row(
+            rows,
+            case,
+            &format!("{k}× step: no energy growth beyond external work + 1e-3 × scale"),
+            g <= 1e-3,
+            format!("{}; max growth {g:.2e} × scale", o.status()),
+            o.wall,
+        );
+        runs.push((k, o.col("probes.csv", "time")?, o.col("probes.csv", "marker.z")?));
+    }
+    if runs.len() == 3 {
+        let coarse = runs[2].1.clone();
+        let (tr, zr) = (&runs[0].1, &runs[0].2);
+        let err = |i: usize| {
+            let (_, t, z) = &runs[i];
+            let mut e = 0.0f64;
+            for (ti, zi) in t.iter().zip(z) {
+                if coarse.iter().any(|c| (c - ti).abs() < 1e-9) {
+                    if let Some(j) = tr.iter().position(|s| (s - ti).abs() < 1e-9) {
+                        e = e.max((zi - zr[j]).abs());
+                    }
+                }
+            }
+            e
+        };
+        let (e10, e100) = (err(1), err(2));
+        row(
+            rows,
+            case,
+            "error vs 1× grows with the step",
+            e10 > 0.0 && e100 > e10,
+            format!("max marker z error: 10× {:.3e} mm, 100× {:.3e} mm", e10 * 1e3, e100 * 1e3),
+            0.0,
+        );
+    }
+    Ok(())
+}
+
+fn long_run(ctx: &mut Ctx, rows: &mut Vec<Row>) -> Result<(), String> {
+    let base = scene("long-run.toml")?;
+    let case = "5 long run";
+    let nm = ctx.run("long-run-newmark", &base)?;
+    if nm.completed() {
+        let e = energy(&nm)?;
+        let d = max_drift(&e.balance) / e.scale;
+        row(
+            rows,
+            case,
+            "Newmark avg. acc., 10 s: |Δ total_balance| ≤ 1e-3 × scale",
+            d <= 1e-3,
+            format!("{d:.2e} × scale"),
+            nm.wall,
+        );
+    } else {
+        not_completed(rows, case, &nm);
+    }
+    let mut ga = base.clone();
+    data::set_key(&mut ga, "integrator.kind", "generalized-alpha".into());
+    let g = ctx.run("long-run-galpha", &ga)?;
+    if g.completed() {
+        let e = energy(&g)?;
+        let gr = growth(&e) / e.scale;
+        row(
+            rows,
+            case,
+            "generalized-α, 10 s: energy ≤ initial + 1e-3 × scale",
+            gr <= 1e-3,
+            format!("max growth {gr:.2e} × scale"),
+            g.wall,
+        );
+    } else {
+        not_completed(rows, case, &g);
+    }
+    // Case 9 over 1 s.
+    let case = "9 balance independent of the integrator";
+    let mut avg = base.clone();
+    data::set_key(&mut avg, "integrator.duration", num(1.0));
+    let mut diss = avg.clone();
+    data::set_key(&mut diss, "integrator.gamma", num(0.6));
+    data::set_key(&mut diss, "integrator.beta", num(0.3025));
+    let a = ctx.run("balance-newmark-avg-1s", &avg)?;
+    let d = ctx.run("balance-newmark-gamma0.6-1s", &diss)?;
+    if a.completed() && d.completed() {
+        let (ea, ed) = (energy(&a)?, energy(&d)?);
+        let drift = max_drift(&ea.balance);
+        let fall = ed.balance[0] - ed.balance.last().copied().unwrap_or(f64::NAN);
+        row(
+            rows,
+            case,
+            "γ = 0.6 balance falls > 10 × avg.-acc. drift (1 s)",
+            fall > 10.0 * drift.max(1e-4 * ed.scale),
+            format!("fall {:.2e} × scale, avg. acc. drift {:.2e} × scale", fall / ed.scale, drift / ea.scale),
+            a.wall + d.wall,
+        );
+    } else {
+        row(rows, case, "runs complete", false, format!("{} / {}", a.status(), d.status()), a.wall + d.wall);
+    }
+    Ok(())
+}
+
+fn snap(ctx: &mut Ctx, rows: &mut Vec<Row>) -> Result<(), String> {
+    let case = "6 snap-through";
+    let o = ctx.run("snap-through", &scene("snap-through.toml")?)?;
+    if !o.completed() {
+        not_completed(rows, case, &o);
+        return Ok(());
+    }
+    let th = o.col("probes.csv", "crease.fold_angle")?;
+    let last = *th.last().unwrap_or(&f64::NAN);
+    let rej = o.summary["rejected_steps"].is_u64();
+    row(
+        rows,
+        case,
+        "completes, rejected steps reported, final θ < −10°",
+        rej && last < -10f64.to_radians(),
+        format!("{}; θ 30° → {:.2}°", o.status(), last.to_degrees()),
+        o.wall,
+    );
+    Ok(())
+}
+
+fn divergence(ctx: &mut Ctx, rows: &mut Vec<Row>) -> Result<(), String> {
+    let case = "7 divergence diagnosed (Miura)";
+    let o = ctx.run("divergence-miura", &scene("divergence-miura.toml")?)?;
+    let msg = o.stderr.clone();
+    let named = msg.contains("failed: time step failed at t = ")
+        && msg.contains("residual")
+        && msg.contains("worst DOF")
+        && msg.contains("node")
+        && msg.contains("element");
+    let p = Table::read(&o.dir.join("probes.csv"));
+    let accepted = o.summary["accepted_steps"].as_u64().unwrap_or(u64::MAX) as usize;
+    let intact = p
+        .as_ref()
+        .is_ok_and(|t| t.columns[0].len() == accepted + 1 && t.columns.iter().flatten().all(|v| v.is_finite()));
+    let first = msg.lines().find(|l| l.contains("failed")).unwrap_or("").replace('|', "/");
+    row(
+        rows,
+        case,
+        "exit 1; time, residual, worst DOF (node, element); probes.csv intact",
+        o.code == Some(1) && named && intact && !msg.contains("panicked"),
+        format!("exit {:?}, {} accepted steps, probes intact: {intact}; `{}`", o.code, accepted, first.trim()),
+        o.wall,
+    );
+    Ok(())
+}
+
+pub fn main() -> Result<bool, String> {
+    let bin = runner::build_cli()?;
+    let work = runner::target_dir().join("stress");
+    let _ = std::fs::remove_dir_all(&work);
+    std::fs::create_dir_all(&work).map_err(|e| format!("{}: {e}", work.display()))?;
+    let mut ctx = Ctx { bin, work, counter: 0 };
+    let mut rows = Vec::new();
+    let start = Instant::now();
+    eprintln!("stress cases (validation/stress/):");
+    through_flat(&mut ctx, &mut rows)?;
+    nearly_closed(&mut ctx, &mut rows)?;
+    thin_stiff(&mut ctx, &mut rows)?;
+    large_steps(&mut ctx, &mut rows, "large-steps.toml", "large-steps", "4 large steps (simple fold)")?;
+    large_steps(&mut ctx, &mut rows, "large-steps-miura.toml", "large-steps-miura", "4 large steps (Miura-ori)")?;
+    long_run(&mut ctx, &mut rows)?;
+    snap(&mut ctx, &mut rows)?;
+    divergence(&mut ctx, &mut rows)?;
+    let total = start.elapsed().as_secs_f64();
+    let passed = rows.iter().filter(|r| r.pass).count();
+    write_doc(&rows, total, &runner::root().join("docs").join("robustness.md"))?;
+    eprintln!("{passed}/{} criteria pass; docs/robustness.md written ({total:.0} s)", rows.len());
+    Ok(passed == rows.len())
+}
+
+fn write_doc(rows: &[Row], total: f64, path: &Path) -> Result<(), String> {
+    let mut md = Md::default();
+    md.h1("Robustness: numerical-stability stress cases");
+    md.line("Generated by `cargo xtask stress` from the scenes in `validation/stress/` (each scene's header");
+    md.line("states its case and criteria) run through the release `origami` binary. Do not edit by hand.");
+    md.line(&format!(
+        "Run on {} ({}), commit {}; {total:.0} s in total. Wall times are per run (or per group of runs) on a",
+        runner::today(),
+        runner::machine(),
+        runner::commit()
+    ));
+    md.line("machine that may be shared with other jobs.");
+    md.blank();
+    md.line("Energy scale = max over time of |gravity potential| and kinetic energy. `total_balance` in");
+    md.line("`energy.csv` is computed from the elements, springs and masses, independently of the integrator.");
+    md.blank();
+    let table: Vec<Vec<String>> = rows
+        .iter()
+        .map(|r| {
+            vec![
+                r.case.replace('|', "\\|"),
+                r.criterion.replace('|', "\\|"),
+                format!("{} — {}", if r.pass { "**PASS**" } else { "**FAIL**" }, r.result.replace('|', "\\|")),
+                if r.wall > 0.0 { format!("{:.1} s", r.wall) } else { "″".into() },
+            ]
+        })
+        .collect();
+    md.table(&["case", "criterion", "result", "wall"], &table);
+    let passed = rows.iter().filter(|r| r.pass).count();
+    md.line(&format!("{passed} of {} criteria pass.", rows.len()));
+    md.blank();
+    md.h2("Cases not run here");
+    md.line("* **8 — bad input never panics**: property-based fuzzing of the scene reader in");
+    md.line("  `crates/scene/tests/fuzz_scenes.rs` (proptest; `cargo test -p origami-scene --test fuzz_scenes`),");
+    md.line("  and the CLI's invalid-scene tests in `crates/origami-cli/tests/cli.rs` (exit 2, key and line named).");
+    md.line("* **7 — divergence on the simple fold**: `diverging_run_exits_1_and_keeps_its_output` in");
+    md.line("  `crates/origami-cli/tests/cli.rs`; the Miura variant is above.");
+    md.blank();
+    md.h2("Fast variants");
+    md.line("`cargo test -p origami-cli --test stress` runs coarse, short versions of cases 1–7 and 9 (each a");
+    md.line("few seconds); its comments give the measured margins and the places where the fast variant differs");
+    md.line("(step, span, ρ∞) from the full scene.");
+    std::fs::write(path, md.text()).map_err(|e| format!("{}: {e}", path.display()))
+}
