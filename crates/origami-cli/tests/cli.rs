@@ -1,56 +1,20 @@
 //! End-to-end tests of the `origami` binary on small versions of the paper scenes: output files,
 //! templates, invalid scenes (exit 2, key and line named) and a diverging run (exit 1, output kept).
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
 
-const BIN: &str = env!("CARGO_BIN_EXE_origami");
+use common::{origami, read_csv as csv, run_scene_file, stderr, stdout, summary};
+use std::path::{Path, PathBuf};
+use std::process::Output;
 
 fn temp_dir(name: &str) -> PathBuf {
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("origami-cli-tests").join(name);
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn origami(args: &[&str]) -> Output {
-    Command::new(BIN).args(args).output().expect("the origami binary runs")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-fn stdout(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stdout).into_owned()
+    common::temp_dir("origami-cli-tests", name)
 }
 
 /// Write `scene` into `dir/scene.toml` and run it into `dir/out`.
 fn run_scene(dir: &Path, scene: &str) -> (Output, PathBuf) {
-    let path = dir.join("scene.toml");
-    std::fs::write(&path, scene).unwrap();
     let out = dir.join("out");
-    let o = origami(&["run", path.to_str().unwrap(), "--out", out.to_str().unwrap(), "--quiet"]);
-    (o, out)
-}
-
-/// Header and data rows of a CSV file.
-fn csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
-    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    let mut lines = text.lines();
-    let header = lines.next().expect("a header").split(',').map(str::to_string).collect::<Vec<_>>();
-    let rows = lines
-        .map(|l| l.split(',').map(|v| v.parse::<f64>().unwrap_or_else(|_| panic!("number `{v}` in {l}"))).collect())
-        .collect::<Vec<Vec<f64>>>();
-    for r in &rows {
-        assert_eq!(r.len(), header.len(), "row width of {}", path.display());
-    }
-    (header, rows)
-}
-
-fn summary(out: &Path) -> serde_json::Value {
-    let text = std::fs::read_to_string(out.join("summary.json")).expect("summary.json exists");
-    serde_json::from_str(&text).expect("summary.json is valid JSON")
+    (run_scene_file(&dir.join("scene.toml"), scene, &out), out)
 }
 
 /// Attribute `name="…"` of the first tag containing it.

@@ -2,32 +2,20 @@
 //! spans) of the scenes in `validation/stress/` (run in full by `cargo xtask stress`, which writes
 //! `docs/robustness.md`). Each test states its pass criterion next to the assertion.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
 
-const BIN: &str = env!("CARGO_BIN_EXE_origami");
+use common::{run_scene_file, stderr, summary};
+use std::path::{Path, PathBuf};
+use std::process::Output;
 
 fn temp_dir(name: &str) -> PathBuf {
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("origami-stress-tests").join(name);
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
+    common::temp_dir("origami-stress-tests", name)
 }
 
 /// Write `scene` into `dir/<name>.toml` and run it into `dir/<name>`.
 fn run_scene(dir: &Path, name: &str, scene: &str) -> (Output, PathBuf) {
-    let path = dir.join(format!("{name}.toml"));
-    std::fs::write(&path, scene).unwrap();
     let out = dir.join(name);
-    let o = Command::new(BIN)
-        .args(["run", path.to_str().unwrap(), "--out", out.to_str().unwrap(), "--quiet"])
-        .output()
-        .expect("the origami binary runs");
-    (o, out)
+    (run_scene_file(&dir.join(format!("{name}.toml")), scene, &out), out)
 }
 
 /// Run and require success; returns the output directory.
@@ -45,26 +33,13 @@ struct Csv {
 
 impl Csv {
     fn read(path: &Path) -> Csv {
-        let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-        let mut lines = text.lines();
-        let header = lines.next().expect("a header").split(',').map(str::to_string).collect::<Vec<_>>();
-        let rows = lines
-            .map(|l| l.split(',').map(|v| v.parse::<f64>().unwrap_or_else(|_| panic!("number `{v}` in {l}"))).collect())
-            .collect::<Vec<Vec<f64>>>();
-        for r in &rows {
-            assert_eq!(r.len(), header.len(), "row width of {}", path.display());
-        }
+        let (header, rows) = common::read_csv(path);
         Csv { header, rows }
     }
     fn col(&self, name: &str) -> Vec<f64> {
         let i = self.header.iter().position(|h| h == name).unwrap_or_else(|| panic!("column {name}"));
         self.rows.iter().map(|r| r[i]).collect()
     }
-}
-
-fn summary(out: &Path) -> serde_json::Value {
-    let text = std::fs::read_to_string(out.join("summary.json")).expect("summary.json exists");
-    serde_json::from_str(&text).expect("summary.json is valid JSON")
 }
 
 /// Energy columns of a run.

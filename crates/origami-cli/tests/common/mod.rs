@@ -1,0 +1,58 @@
+//! Helpers shared by the CLI's integration tests: temporary folders, running the binary, and
+//! reading its CSV and JSON outputs.
+#![allow(dead_code)]
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+/// The `origami` binary under test.
+pub const BIN: &str = env!("CARGO_BIN_EXE_origami");
+
+/// A fresh, empty folder `<target tmp>/<group>/<name>`.
+pub fn temp_dir(group: &str, name: &str) -> PathBuf {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(group).join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// Run the binary with `args`.
+pub fn origami(args: &[&str]) -> Output {
+    Command::new(BIN).args(args).output().expect("the origami binary runs")
+}
+
+/// Standard error as text.
+pub fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// Standard output as text.
+pub fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+/// Write `scene` into `scene_path` and run it quietly into `out`.
+pub fn run_scene_file(scene_path: &Path, scene: &str, out: &Path) -> Output {
+    std::fs::write(scene_path, scene).unwrap();
+    origami(&["run", scene_path.to_str().unwrap(), "--out", out.to_str().unwrap(), "--quiet"])
+}
+
+/// Header and data rows of a CSV file (every row as wide as the header).
+pub fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let mut lines = text.lines();
+    let header = lines.next().expect("a header").split(',').map(str::to_string).collect::<Vec<_>>();
+    let rows = lines
+        .map(|l| l.split(',').map(|v| v.parse::<f64>().unwrap_or_else(|_| panic!("number `{v}` in {l}"))).collect())
+        .collect::<Vec<Vec<f64>>>();
+    for r in &rows {
+        assert_eq!(r.len(), header.len(), "row width of {}", path.display());
+    }
+    (header, rows)
+}
+
+/// `summary.json` of a run.
+pub fn summary(out: &Path) -> serde_json::Value {
+    let text = std::fs::read_to_string(out.join("summary.json")).expect("summary.json exists");
+    serde_json::from_str(&text).expect("summary.json is valid JSON")
+}
