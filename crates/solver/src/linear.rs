@@ -320,35 +320,26 @@ impl SparseLu {
     /// Solves `A x = rhs` in place. Returns [`SolverError::SingularMatrix`] if the result is not
     /// finite.
     pub fn solve_in_place(&mut self, rhs: &mut [f64]) -> Result<(), SolverError> {
-        self.check_rhs(rhs)?;
-        self.solves += 1;
-        let lu = LuRef::new_unchecked(&self.symbolic, &self.numeric);
-        let n = self.n;
-        lu.solve_in_place_with_conj(
-            Conj::No,
-            MatMut::from_column_major_slice_mut(rhs, n, 1),
-            Par::Seq,
-            MemStack::new(&mut self.scratch),
-        );
-        if rhs.iter().all(|x| x.is_finite()) {
-            Ok(())
-        } else {
-            Err(SolverError::SingularMatrix)
-        }
+        self.solve_with(rhs, false)
     }
 
     /// Solves `Aᵀ x = rhs` in place.
     pub fn solve_transpose_in_place(&mut self, rhs: &mut [f64]) -> Result<(), SolverError> {
+        self.solve_with(rhs, true)
+    }
+
+    fn solve_with(&mut self, rhs: &mut [f64], transpose: bool) -> Result<(), SolverError> {
         self.check_rhs(rhs)?;
         self.solves += 1;
         let lu = LuRef::new_unchecked(&self.symbolic, &self.numeric);
         let n = self.n;
-        lu.solve_transpose_in_place_with_conj(
-            Conj::No,
-            MatMut::from_column_major_slice_mut(rhs, n, 1),
-            Par::Seq,
-            MemStack::new(&mut self.scratch),
-        );
+        let x = MatMut::from_column_major_slice_mut(rhs, n, 1);
+        let stack = MemStack::new(&mut self.scratch);
+        if transpose {
+            lu.solve_transpose_in_place_with_conj(Conj::No, x, Par::Seq, stack);
+        } else {
+            lu.solve_in_place_with_conj(Conj::No, x, Par::Seq, stack);
+        }
         if rhs.iter().all(|x| x.is_finite()) {
             Ok(())
         } else {
