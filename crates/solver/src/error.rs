@@ -75,6 +75,12 @@ pub enum SolverError {
         /// First offending dof.
         dof: usize,
     },
+    /// The system lacks something the chosen scheme needs.
+    #[error("unsupported: {what}")]
+    Unsupported {
+        /// What is missing.
+        what: &'static str,
+    },
     /// An integrator was stepped before [`initialize`](crate::integrator::Integrator::initialize).
     #[error("integrator is not initialized")]
     NotInitialized,

@@ -441,6 +441,10 @@ struct Scheme {
     alpha_e: f64,
     /// Whether q̈ is distinct from a (Arnold–Brüls).
     separate_acc: bool,
+    /// Energy-conserving mean-value form (Newmark β = ¼, γ = ½ only): the balance is
+    /// `M (a_n + a_{n+1})/2 = ½ (Q_n + Q_{n+1}) + μ M Δq` (see [`Newmark::energy_conserving`]).
+    /// With it, `α_e = ½` is the Jacobian factor only: nothing is evaluated at a shifted state.
+    mean_value: bool,
 }
 
 /// The shared Newmark-family implementation.
@@ -474,6 +478,30 @@ struct Core {
     /// Time before the last accepted step, while that step can still be reverted.
     t_prev: Option<f64>,
     counters: Counters,
+    /// Mean-value form only: `Q_n`, conservative force `Q_c(q_n)`, potential `V(q_n)` of the start
+    /// of the step, and the same at the trial state (swapped in on acceptance).
+    mean: Option<MeanValue>,
+}
+
+/// The start-of-step data of the energy-conserving mean-value form.
+#[derive(Debug)]
+struct MeanValue {
+    /// Whether `force`, `conservative`, `potential` belong to the current state.
+    ready: bool,
+    force: Vec<f64>,
+    conservative: Vec<f64>,
+    potential: f64,
+    force1: Vec<f64>,
+    conservative1: Vec<f64>,
+    potential1: f64,
+    /// `u = M Δq`.
+    m_dq: Vec<f64>,
+    /// `∇μ` with respect to `q_{n+1}` (valid when `mu != 0`).
+    grad_mu: Vec<f64>,
+    /// `S⁻¹ u` (Sherman–Morrison scratch).
+    s_inv_u: Vec<f64>,
+    /// Discrete-gradient multiplier μ of the last iteration.
+    mu: f64,
 }
 
 fn check_len(what: &'static str, x: &[f64], n: usize) -> Result<(), SolverError> {
@@ -533,6 +561,19 @@ impl Core {
             factor_h: None,
             t_prev: None,
             counters: Counters::default(),
+            mean: scheme.mean_value.then(|| MeanValue {
+                ready: false,
+                force: z(),
+                conservative: z(),
+                potential: 0.0,
+                force1: z(),
+                conservative1: z(),
+                potential1: 0.0,
+                m_dq: z(),
+                grad_mu: z(),
+                s_inv_u: z(),
+                mu: 0.0,
+            }),
         })
     }
 
@@ -554,6 +595,9 @@ impl Core {
         self.a.copy_from_slice(a.unwrap_or(acc));
         self.initialized = true;
         self.t_prev = None;
+        if let Some(m) = &mut self.mean {
+            m.ready = false;
+        }
         Ok(())
     }
 
@@ -634,8 +678,44 @@ impl Core {
         self.counters.timing.solve += dt;
         sres?;
         self.a.copy_from_slice(&self.acc);
+        if self.mean.is_some() {
+            self.mean_start(system, t0, &mut stats, false)?;
+        }
         self.initialized = true;
         Ok(stats)
+    }
+
+    /// Mean-value form: `Q_n`, `Q_c(q_n)`, `V(q_n)` of the current state (`evaluate`: also
+    /// evaluate `Q_n`; otherwise it is taken from the evaluation buffer).
+    fn mean_start(
+        &mut self,
+        system: &mut dyn SecondOrderSystem,
+        t: f64,
+        stats: &mut StepStats,
+        evaluate: bool,
+    ) -> Result<(), SolverError> {
+        if evaluate {
+            self.evaluate(system, Which::Current, t, false, stats)?;
+        }
+        let m = self.mean.as_mut().expect("mean-value form");
+        m.force.copy_from_slice(&self.eval.force);
+        let start = Instant::now();
+        let res = system.potential(&self.q, &mut m.conservative);
+        let dt = start.elapsed();
+        stats.timing.evaluate += dt;
+        self.counters.timing.evaluate += dt;
+        stats.evaluations += 1;
+        self.counters.evaluations += 1;
+        let value = res.map_err(|source| SolverError::Evaluation { time: t, source })?;
+        m.potential = value.ok_or(SolverError::Unsupported {
+            what: "the energy-conserving Newmark scheme needs the system's potential energy \
+                   (SecondOrderSystem::potential returned None)",
+        })?;
+        if !m.potential.is_finite() || m.conservative.iter().any(|x| !x.is_finite()) {
+            return Err(SolverError::NonFiniteInput { what: "potential energy or conservative force", dof: 0 });
+        }
+        m.ready = true;
+        Ok(())
     }
 
     fn step(&mut self, system: &mut dyn SecondOrderSystem, h: f64) -> Result<StepStats, SolverError> {
@@ -659,6 +739,9 @@ impl Core {
         }
         let mut stats = StepStats { time: self.t + h, step_size: h, ..Default::default() };
         self.t_prev = None;
+        if self.mean.as_ref().is_some_and(|m| !m.ready) {
+            self.mean_start(system, self.t, &mut stats, true)?;
+        }
         match self.newton(system, h, &mut stats) {
             Ok(()) => {
                 let c = (self.scheme.beta - 1.0 / 6.0) * h * h;
@@ -671,6 +754,9 @@ impl Core {
                 std::mem::swap(&mut self.v, &mut self.v1);
                 std::mem::swap(&mut self.a, &mut self.a1);
                 std::mem::swap(&mut self.acc, &mut self.acc1);
+                if let Some(m) = &mut self.mean {
+                    m.swap();
+                }
                 self.t_prev = Some(self.t);
                 self.t += h;
                 stats.time = self.t;
@@ -704,11 +790,70 @@ impl Core {
                 std::mem::swap(&mut self.v, &mut self.v1);
                 std::mem::swap(&mut self.a, &mut self.a1);
                 std::mem::swap(&mut self.acc, &mut self.acc1);
+                if let Some(m) = &mut self.mean {
+                    m.swap();
+                }
                 self.t = t;
                 true
             }
             None => false,
         }
+    }
+
+    /// Mean-value form ([`Newmark::energy_conserving`]): with `Q_{n+1}` in the evaluation buffer
+    /// and `r = M w`, adds `½ Q_{n+1} − ½ Q_n − μ M Δq`, so that subtracting `Q_{n+1}` afterwards
+    /// leaves `R = M (a_n + a_{n+1})/2 − ½ (Q_n + Q_{n+1}) − μ M Δq`.
+    fn mean_value_residual(
+        &mut self,
+        system: &mut dyn SecondOrderSystem,
+        t: f64,
+        stats: &mut StepStats,
+    ) -> Result<(), SolverError> {
+        let m = self.mean.as_mut().expect("mean-value form");
+        let start = Instant::now();
+        let res = system.potential(&self.q1, &mut m.conservative1);
+        let dt = start.elapsed();
+        stats.timing.evaluate += dt;
+        self.counters.timing.evaluate += dt;
+        stats.evaluations += 1;
+        self.counters.evaluations += 1;
+        let value = res.map_err(|source| SolverError::Evaluation { time: t, source })?;
+        m.potential1 = value.ok_or(SolverError::Unsupported {
+            what: "the energy-conserving Newmark scheme needs the system's potential energy \
+                   (SecondOrderSystem::potential returned None)",
+        })?;
+        m.force1.copy_from_slice(&self.eval.force);
+        for i in 0..self.layout.dof {
+            self.dq[i] = self.q1[i] - self.q[i];
+        }
+        csc_matvec(self.layout.pattern(), system.mass(), &self.dq, &mut m.m_dq);
+        // Discrete gradient (Gonzalez 1996) in the mass metric: the conservative mean force
+        // ½(Q_c,n + Q_c,n+1) + μ M Δq does exactly the work −ΔV on Δq.
+        let (mut den, mut work, mut magnitude) = (0.0, 0.0, 0.0);
+        for i in 0..self.layout.dof {
+            den += self.dq[i] * m.m_dq[i];
+            let w = 0.5 * (m.conservative[i] + m.conservative1[i]) * self.dq[i];
+            work += w;
+            magnitude += w.abs();
+        }
+        let defect = -(m.potential1 - m.potential) - work;
+        // Below this the defect is round-off of the energy difference, not a quadrature error.
+        let floor = 64.0 * f64::EPSILON * (m.potential1.abs() + m.potential.abs() + magnitude);
+        let mu = if den > 0.0 && defect.is_finite() && defect.abs() > floor { defect / den } else { 0.0 };
+        m.mu = mu;
+        for i in 0..self.layout.dof {
+            self.r[i] += 0.5 * (self.eval.force[i] - m.force[i]) - mu * m.m_dq[i];
+        }
+        if mu != 0.0 {
+            // ∇μ = (∇e − 2 μ u) / (Δqᵀ M Δq), ∇e = ½ (Q_c,n+1 − Q_c,n) + ½ K Δq, with K the most
+            // recent tangent (standing in for the conservative tangent K_c).
+            csc_matvec(self.layout.pattern(), &self.eval.stiffness, &self.dq, &mut m.grad_mu);
+            for i in 0..self.layout.dof {
+                let grad_e = 0.5 * (m.conservative1[i] - m.conservative[i]) + 0.5 * m.grad_mu[i];
+                m.grad_mu[i] = (grad_e - 2.0 * mu * m.m_dq[i]) / den;
+            }
+        }
+        Ok(())
     }
 
     /// a₁ and v₁ from q₁ (Newmark relations).
@@ -724,13 +869,13 @@ impl Core {
 
     fn newton(&mut self, system: &mut dyn SecondOrderSystem, h: f64, stats: &mut StepStats) -> Result<(), StepError> {
         let n = self.layout.dof;
-        let Scheme { beta, gamma, c, alpha_e, separate_acc } = self.scheme;
+        let Scheme { beta, gamma, c, alpha_e, separate_acc, mean_value } = self.scheme;
         let coeffs = IterationCoefficients {
             mass: c[0] / ((1.0 - alpha_e) * beta * h * h),
             damping: gamma / (beta * h),
             stiffness: 1.0,
         };
-        let t_eval = self.t + (1.0 - alpha_e) * h;
+        let t_eval = if mean_value { self.t + h } else { self.t + (1.0 - alpha_e) * h };
         let (full, contraction_limit, refresh_after) = match self.options.strategy {
             NewtonStrategy::Full => (true, 1.0, 1),
             NewtonStrategy::Modified { contraction_limit, refresh_after } => (false, contraction_limit, refresh_after),
@@ -750,7 +895,7 @@ impl Core {
         };
         for it in 1..=self.options.max_iterations {
             self.kinematics(h);
-            let which = if alpha_e != 0.0 {
+            let which = if alpha_e != 0.0 && !mean_value {
                 for i in 0..n {
                     self.qe[i] = (1.0 - alpha_e) * self.q1[i] + alpha_e * self.q[i];
                     self.ve[i] = (1.0 - alpha_e) * self.v1[i] + alpha_e * self.v[i];
@@ -766,10 +911,17 @@ impl Core {
                 self.w[i] = c[0] * self.a1[i] + c[1] * self.a[i] + c[2] * self.acc[i];
             }
             csc_matvec(self.layout.pattern(), system.mass(), &self.w, &mut self.r);
+            if mean_value {
+                self.mean_value_residual(system, t_eval, stats).map_err(StepError::Other)?;
+            }
             let mass = system.mass();
             let start = Instant::now();
             if tangent {
-                iteration_matrix(coeffs, mass, &self.eval.damping, &self.eval.stiffness, &mut self.s_values)
+                // Mean-value form: ∂R/∂q_{n+1} = ½ (S − 2 μ M) − u ∇μᵀ; the rank-one part is applied
+                // after the solve (Sherman–Morrison).
+                let mu = self.mean.as_ref().map_or(0.0, |m| m.mu);
+                let it_coeffs = IterationCoefficients { mass: coeffs.mass - 2.0 * mu, ..coeffs };
+                iteration_matrix(it_coeffs, mass, &self.eval.damping, &self.eval.stiffness, &mut self.s_values)
                     .map_err(StepError::Other)?;
                 for i in 0..n {
                     let d = self.layout.diag[i];
@@ -825,7 +977,25 @@ impl Core {
             for i in 0..n {
                 self.dq[i] = -self.r[i] * scale;
             }
-            let sres = self.lu.solve_in_place(&mut self.dq);
+            let mut sres = self.lu.solve_in_place(&mut self.dq);
+            if let Some(m) = self.mean.as_mut().filter(|m| m.mu != 0.0 && sres.is_ok()) {
+                // (S − 2 u gᵀ) d = b  ⇒  d = S⁻¹b + 2 z (gᵀ S⁻¹b) / (1 − 2 gᵀ z),  z = S⁻¹u, g = ∇μ.
+                m.s_inv_u.copy_from_slice(&m.m_dq);
+                sres = self.lu.solve_in_place(&mut m.s_inv_u);
+                self.counters.solves += 1;
+                let (mut g_d, mut g_z) = (0.0, 0.0);
+                for i in 0..n {
+                    g_d += m.grad_mu[i] * self.dq[i];
+                    g_z += m.grad_mu[i] * m.s_inv_u[i];
+                }
+                let denom = 1.0 - 2.0 * g_z;
+                if sres.is_ok() && denom.abs() > 1e-8 && (g_d / denom).is_finite() {
+                    let f = 2.0 * g_d / denom;
+                    for i in 0..n {
+                        self.dq[i] += f * m.s_inv_u[i];
+                    }
+                }
+            }
             let dt = start.elapsed();
             stats.timing.solve += dt;
             self.counters.timing.solve += dt;
@@ -873,6 +1043,15 @@ impl Core {
             prev_increment = increment;
         }
         Err(fail(NewtonFailure::MaxIterations, self.options.max_iterations, residual, increment, worst))
+    }
+}
+
+impl MeanValue {
+    /// Exchanges the start-of-step and trial data (acceptance and revert).
+    fn swap(&mut self) {
+        std::mem::swap(&mut self.force, &mut self.force1);
+        std::mem::swap(&mut self.conservative, &mut self.conservative1);
+        std::mem::swap(&mut self.potential, &mut self.potential1);
     }
 }
 
@@ -952,6 +1131,7 @@ pub struct Newmark {
     core: Core,
     beta: f64,
     gamma: f64,
+    energy_conserving: bool,
 }
 
 impl Newmark {
@@ -972,8 +1152,48 @@ impl Newmark {
                 reason: "must be finite and ≥ 0",
             });
         }
-        let scheme = Scheme { beta, gamma, c: [1.0, 0.0, 0.0], alpha_e: 0.0, separate_acc: false };
-        Ok(Self { core: Core::new(system, scheme, options)?, beta, gamma })
+        let scheme = Scheme { beta, gamma, c: [1.0, 0.0, 0.0], alpha_e: 0.0, separate_acc: false, mean_value: false };
+        Ok(Self { core: Core::new(system, scheme, options)?, beta, gamma, energy_conserving: false })
+    }
+
+    /// The **energy-conserving** average-acceleration scheme: the Newmark relations with β = ¼,
+    /// γ = ½ and the balance in mean-value form (Krenk 2006, *Energy conservation in Newmark based
+    /// time integration algorithms*, CMAME 195)
+    ///
+    /// ```text
+    ///     M (a_n + a_{n+1})/2 = ½ (Q_n + Q_{n+1}) + μ M Δq,      Δq = q_{n+1} − q_n,
+    ///     μ = [V(q_n) − V(q_{n+1}) − ½ (Q_c,n + Q_c,n+1)·Δq] / (Δqᵀ M Δq)
+    /// ```
+    ///
+    /// with `V`, `Q_c` the system's [`potential`](SecondOrderSystem::potential). The `μ M Δq` term is
+    /// Gonzalez's (1996) discrete-gradient correction in the mass metric: with it the
+    /// conservative force does exactly the work `−ΔV` over the step, and since the Newmark
+    /// relations give `ΔT = ½ (a_n + a_{n+1})ᵀ M Δq`, the discrete energy balance
+    /// `ΔT + ΔV = ½ (Q_nc,n + Q_nc,n+1)·Δq` holds to the Newton tolerance whatever the nonlinearity.
+    /// The plain trapezoidal rule ([`average_acceleration`](Self::average_acceleration)) has the
+    /// defect `μ Δqᵀ M Δq = O(h³)` per step instead, which on stiff nonlinear problems (thin
+    /// plates: membrane modes with ωh ≫ 1) can pump energy into the fast modes until it blows up.
+    /// Second order like the trapezoidal rule (μ = O(‖Δq‖)), non-dissipative, same iteration
+    /// matrix up to `−2μM`; one potential evaluation and one extra solve per iteration: the
+    /// rank-one part `−u ∇μᵀ` (`u = M Δq`) of the Jacobian is applied by Sherman–Morrison, with the
+    /// latest tangent `K` standing in for the conservative one — without it Newton fails at
+    /// ωh ≈ 10 on a stiff elastic pendulum. [`Integrator::acceleration`] returns the
+    /// algorithmic acceleration `a`. Fails at the start with [`SolverError::Unsupported`] if the
+    /// system does not provide its potential.
+    pub fn energy_conserving(system: &dyn SecondOrderSystem, options: NewtonOptions) -> Result<Self, SolverError> {
+        let scheme =
+            Scheme { beta: 0.25, gamma: 0.5, c: [0.5, 0.5, 0.0], alpha_e: 0.5, separate_acc: false, mean_value: true };
+        Ok(Self { core: Core::new(system, scheme, options)?, beta: 0.25, gamma: 0.5, energy_conserving: true })
+    }
+
+    /// Whether this is the energy-conserving mean-value form.
+    pub fn is_energy_conserving(&self) -> bool {
+        self.energy_conserving
+    }
+
+    /// Discrete-gradient multiplier μ of the last Newton iteration (energy-conserving form; 0 otherwise).
+    pub fn discrete_gradient_multiplier(&self) -> f64 {
+        self.core.mean.as_ref().map_or(0.0, |m| m.mu)
     }
 
     /// Average acceleration (trapezoidal rule), β = ¼, γ = ½.
@@ -1019,9 +1239,10 @@ impl GeneralizedAlpha {
                 c: [(1.0 - am) / (1.0 - af), am / (1.0 - af), -af / (1.0 - af)],
                 alpha_e: 0.0,
                 separate_acc: true,
+                mean_value: false,
             },
             GeneralizedAlphaForm::ChungHulbert => {
-                Scheme { beta, gamma, c: [1.0 - am, am, 0.0], alpha_e: af, separate_acc: false }
+                Scheme { beta, gamma, c: [1.0 - am, am, 0.0], alpha_e: af, separate_acc: false, mean_value: false }
             }
         };
         Ok(Self { core: Core::new(system, scheme, options)?, params, form })

@@ -107,6 +107,39 @@ pub trait SecondOrderSystem {
         request: Request,
         out: &mut Evaluation,
     ) -> Result<(), Box<dyn std::error::Error + Send + Sync>>;
+    /// The conservative part of the force: writes `Q_c(q) = −∂V/∂q` into `force` and returns the
+    /// potential energy `V(q)`; `Q − Q_c` is the rest (damping, actuation, time-dependent loads).
+    /// `V` must not depend on time or velocity. Needed by energy-conserving schemes
+    /// ([`Newmark::energy_conserving`](crate::integrator::Newmark::energy_conserving)), which
+    /// refuse a system that returns `Ok(None)` (the default: "no split known").
+    ///
+    /// ```
+    /// # use solver::{Evaluation, Request, SecondOrderSystem, SystemError};
+    /// // A Duffing oscillator q̈ = −q − q³ − c q̇: V = q²/2 + q⁴/4, damping is not conservative.
+    /// struct Duffing { c: f64 }
+    /// impl SecondOrderSystem for Duffing {
+    ///     fn dof(&self) -> usize { 1 }
+    ///     fn pattern(&self) -> solver::Pattern<'_> { solver::Pattern { col_ptr: &[0, 1], row_idx: &[0] } }
+    ///     fn mass(&self) -> &[f64] { &[1.0] }
+    ///     fn evaluate(&mut self, q: &[f64], v: &[f64], _t: f64, _r: Request, out: &mut Evaluation)
+    ///         -> Result<(), SystemError> {
+    ///         out.force[0] = -q[0] - q[0].powi(3) - self.c * v[0];
+    ///         out.stiffness[0] = 1.0 + 3.0 * q[0] * q[0];
+    ///         out.damping[0] = self.c;
+    ///         Ok(())
+    ///     }
+    ///     fn potential(&mut self, q: &[f64], force: &mut [f64]) -> Result<Option<f64>, SystemError> {
+    ///         force[0] = -q[0] - q[0].powi(3);
+    ///         Ok(Some(0.5 * q[0] * q[0] + 0.25 * q[0].powi(4)))
+    ///     }
+    /// }
+    /// let mut f = [0.0];
+    /// assert_eq!(Duffing { c: 0.1 }.potential(&[1.0], &mut f).unwrap(), Some(0.75));
+    /// assert_eq!(f[0], -2.0);
+    /// ```
+    fn potential(&mut self, _q: &[f64], _force: &mut [f64]) -> Result<Option<f64>, SystemError> {
+        Ok(None)
+    }
     /// Characteristic magnitude of each DOF for scale-aware convergence tests (default 1).
     fn dof_scale(&self, _dof: usize) -> f64 {
         1.0

@@ -106,5 +106,8 @@ fn newton_loop_does_not_allocate() {
         let mut sys = system();
         let mut int = Newmark::average_acceleration(&sys, opts).unwrap();
         check(&mut int, &mut sys, &format!("{strategy:?} Newmark"));
+        let mut sys = system();
+        let mut int = Newmark::energy_conserving(&sys, opts).unwrap();
+        check(&mut int, &mut sys, &format!("{strategy:?} energy-conserving Newmark"));
     }
 }

@@ -4,7 +4,7 @@ mod common;
 
 use std::ops::ControlFlow;
 
-use common::{loglog_slope, Chain, Forcing, Pendulum};
+use common::{loglog_slope, Chain, Forcing, Pendulum, SpringPendulum};
 use solver::integrator::{
     simulate, DriverOptions, GeneralizedAlpha, GeneralizedAlphaForm, Integrator, Newmark, NewtonOptions,
     NewtonStrategy, RunStats,
@@ -555,4 +555,168 @@ fn adaptive_step_follows_error_estimate() {
     }
     assert!(results[1].0 < results[0].0 / 10.0, "{results:?}");
     assert!(results[1].1 > results[0].1);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Energy-conserving Newmark (mean-value form with the discrete-gradient correction).
+
+/// Stiff elastic pendulum released with the spring stretched and swinging: ω_spring h = 10.
+fn stiff_spring_pendulum() -> (SpringPendulum, [f64; 2], [f64; 2]) {
+    (SpringPendulum { k: 1e4, length: 1.0, g: 9.81 }, [1.02, -0.1], [0.0, 1.0])
+}
+
+/// Largest |E − E₀| / E-scale over `steps` steps of `h`, or `None` if a step failed.
+fn spring_pendulum_drift(int: &mut dyn Integrator, steps: usize, h: f64) -> Option<f64> {
+    let (mut sys, q0, v0) = stiff_spring_pendulum();
+    int.initialize(&mut sys, 0.0, &q0, &v0).unwrap();
+    let e0 = sys.energy(&q0, &v0);
+    // Scale: the spring energy plus the kinetic energy at the start (gravity's zero is arbitrary).
+    let scale = 0.5 * sys.k * 0.02f64.powi(2) + 0.5;
+    let mut worst = 0.0f64;
+    for _ in 0..steps {
+        if let Err(e) = int.step(&mut sys, h) {
+            println!("step failed: {e}");
+            return None;
+        }
+        worst = worst.max((sys.energy(int.position(), int.velocity()) - e0).abs() / scale);
+    }
+    Some(worst)
+}
+
+#[test]
+fn energy_conserving_newmark_holds_the_energy_where_the_trapezoidal_rule_does_not() {
+    let h = 0.1;
+    let opts = NewtonOptions { max_iterations: 50, ..NewtonOptions::default() };
+    let mut sys = stiff_spring_pendulum().0;
+    let mut trapezoidal = Newmark::average_acceleration(&sys, opts).unwrap();
+    let plain = spring_pendulum_drift(&mut trapezoidal, 300, h);
+    let mut conserving = Newmark::energy_conserving(&sys, opts).unwrap();
+    let exact = spring_pendulum_drift(&mut conserving, 300, h).expect("the conserving scheme must not fail");
+    println!("ω h = {:.1}: trapezoidal drift {plain:?}, conserving drift {exact:.2e}", (sys.k).sqrt() * h);
+    // The conserving balance holds to the Newton tolerance (relative increments 1e-10).
+    assert!(exact < 1e-8, "{exact}");
+    // The trapezoidal rule either fails or drifts by orders of magnitude more: the test would not
+    // notice a conserving scheme that had quietly become the trapezoidal rule.
+    assert!(plain.is_none_or(|d| d > 1e3 * exact.max(1e-10)), "{plain:?} vs {exact}");
+    assert!(conserving.is_energy_conserving() && !trapezoidal.is_energy_conserving());
+    // Not used beyond construction.
+    let _ = &mut sys;
+}
+
+#[test]
+fn energy_conserving_newmark_is_second_order_and_conserves_on_a_nonlinear_chain() {
+    // Nonlinear (cubic + atan) chain with a non-diagonal mass matrix.
+    let make = || {
+        let mut c = chain4().with_mass_coupling(0.2);
+        c.k3 = vec![30.0, 0.0, 50.0, 10.0];
+        c.ka = vec![0.0, 5.0, 0.0, 2.0];
+        c
+    };
+    let t_end = 2.0;
+    let reference = {
+        let mut sys = make();
+        let mut int = Newmark::energy_conserving(&sys, NewtonOptions::default()).unwrap();
+        int.initialize(&mut sys, 0.0, &Q0, &V0).unwrap();
+        run_to(&mut int, &mut sys, t_end, 2.5e-4);
+        int.position().to_vec()
+    };
+    let (mut hs, mut errs) = (vec![], vec![]);
+    for h in [0.02, 0.01, 0.005] {
+        let mut sys = make();
+        let e0 = sys.total_energy(&Q0, &V0);
+        let tight = NewtonOptions { increment_tolerance: 1e-13, residual_tolerance: 1e-13, ..NewtonOptions::default() };
+        let mut int = Newmark::energy_conserving(&sys, tight).unwrap();
+        int.initialize(&mut sys, 0.0, &Q0, &V0).unwrap();
+        let mut drift = 0.0f64;
+        let steps = (t_end / h).round() as usize;
+        for _ in 0..steps {
+            int.step(&mut sys, h).unwrap();
+            let (q, v) = (int.position().to_vec(), int.velocity().to_vec());
+            drift = drift.max((sys.total_energy(&q, &v) - e0).abs() / e0);
+        }
+        let err = int.position().iter().zip(&reference).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+        println!("h {h}: error {err:.3e}, energy drift {drift:.2e}, last μ {:.2e}", int.discrete_gradient_multiplier());
+        assert!(drift < 1e-10, "h {h}: drift {drift}");
+        hs.push(h);
+        errs.push(err);
+    }
+    let slope = loglog_slope(&hs, &errs);
+    assert!((slope - 2.0).abs() < 0.15, "slope {slope}, errors {errs:?}");
+    // The trapezoidal rule on the same chain at the coarsest step: a visible O(h²) energy error,
+    // so the 1e-10 above is a property of the correction, not of the problem.
+    let mut sys = make();
+    let e0 = sys.total_energy(&Q0, &V0);
+    let mut int = Newmark::average_acceleration(&sys, NewtonOptions::default()).unwrap();
+    int.initialize(&mut sys, 0.0, &Q0, &V0).unwrap();
+    let mut drift = 0.0f64;
+    for _ in 0..100 {
+        int.step(&mut sys, 0.02).unwrap();
+        let (q, v) = (int.position().to_vec(), int.velocity().to_vec());
+        drift = drift.max((sys.total_energy(&q, &v) - e0).abs() / e0);
+    }
+    println!("trapezoidal drift at h = 0.02: {drift:.2e}");
+    assert!(drift > 1e-6, "{drift}");
+}
+
+#[test]
+fn energy_conserving_newmark_with_damping_never_gains_energy() {
+    // Passive dampers and no forcing: T + V must decrease monotonically (to round-off), and the
+    // loss must equal the trapezoidal damper work ½(Q_d,n + Q_d,n+1)·Δq of the discrete balance.
+    let mut sys = chain4().with_mass_coupling(0.1);
+    sys.k3 = vec![40.0, 0.0, 20.0, 0.0];
+    sys.c = vec![0.3, 0.0, 0.1, 0.05];
+    let mut int = Newmark::energy_conserving(&sys, NewtonOptions::default()).unwrap();
+    int.initialize(&mut sys, 0.0, &Q0, &V0).unwrap();
+    let mut e_prev = sys.total_energy(&Q0, &V0);
+    let e0 = e_prev;
+    let h = 0.02;
+    for _ in 0..500 {
+        let (q0, v0) = (int.position().to_vec(), int.velocity().to_vec());
+        int.step(&mut sys, h).unwrap();
+        let (q1, v1) = (int.position().to_vec(), int.velocity().to_vec());
+        let e = sys.total_energy(&q1, &v1);
+        assert!(e <= e_prev + 1e-12 * e0, "energy grew: {e_prev} → {e}");
+        // Damper work of the step: −½ (C v₀ + C v₁)·Δq with C from the chain's dampers.
+        let mut work = 0.0;
+        for s in 0..sys.n {
+            let rate = |v: &[f64]| if s == 0 { v[0] } else { v[s] - v[s - 1] };
+            let ext = if s == 0 { q1[0] - q0[0] } else { (q1[s] - q0[s]) - (q1[s - 1] - q0[s - 1]) };
+            work -= sys.c[s] * 0.5 * (rate(&v0) + rate(&v1)) * ext;
+        }
+        assert!(((e - e_prev) - work).abs() < 1e-9 * e0, "balance {} vs work {work}", e - e_prev);
+        e_prev = e;
+    }
+    assert!(e_prev < 0.5 * e0, "the dampers should take most of the energy: {e_prev} of {e0}");
+}
+
+#[test]
+fn energy_conserving_newmark_needs_the_potential_and_survives_retries() {
+    // A system without a potential is refused with a typed error, not run as something else.
+    let mut pendulum = Pendulum { omega2: 4.0 };
+    let mut int = Newmark::energy_conserving(&pendulum, NewtonOptions::default()).unwrap();
+    let err = int.initialize(&mut pendulum, 0.0, &[1.0], &[0.0]).unwrap_err();
+    assert!(matches!(err, SolverError::Unsupported { .. }), "{err}");
+    assert!(err.to_string().contains("potential"), "{err}");
+    // Adaptive steps with rejections and reverts keep the conserving bookkeeping consistent.
+    use solver::integrator::AdaptiveStep;
+    let (mut sys, q0, v0) = stiff_spring_pendulum();
+    let mut int = Newmark::energy_conserving(&sys, NewtonOptions::default()).unwrap();
+    int.initialize(&mut sys, 0.0, &q0, &v0).unwrap();
+    let e0 = sys.energy(&q0, &v0);
+    let options = DriverOptions { adaptive: Some(AdaptiveStep::new(1e-5, 1e-7, 0.5)), ..DriverOptions::new(2.0, 0.5) };
+    let mut worst = 0.0f64;
+    let run = simulate(
+        &mut int,
+        &mut sys,
+        &options,
+        |r| {
+            worst = worst.max((SpringPendulum { k: 1e4, length: 1.0, g: 9.81 }.energy(r.q, r.v) - e0).abs());
+            ControlFlow::Continue(())
+        },
+        |_| {},
+    )
+    .unwrap();
+    println!("{} steps, {} rejected, energy drift {worst:.2e}", run.accepted_steps, run.rejected_steps);
+    assert!(run.rejected_steps > 0);
+    assert!(worst < 1e-8 * (0.5 * 1e4 * 0.02f64.powi(2) + 0.5), "{worst}");
 }

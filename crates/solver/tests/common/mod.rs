@@ -183,8 +183,108 @@ impl SecondOrderSystem for Chain {
         }
         Ok(())
     }
+    fn potential(
+        &mut self,
+        q: &[f64],
+        force: &mut [f64],
+    ) -> Result<Option<f64>, Box<dyn std::error::Error + Send + Sync>> {
+        // Springs only: damping and forcing are not conservative.
+        force.fill(0.0);
+        let mut v = 0.0;
+        for s in 0..self.n {
+            let d = if s == 0 { q[0] } else { q[s] - q[s - 1] };
+            v += 0.5 * self.k[s] * d * d
+                + 0.25 * self.k3[s] * d.powi(4)
+                + self.ka[s] * (d * d.atan() - 0.5 * (1.0 + d * d).ln());
+            let f = self.k[s] * d + self.k3[s] * d * d * d + self.ka[s] * d.atan();
+            force[s] -= f;
+            if s > 0 {
+                force[s - 1] += f;
+            }
+        }
+        Ok(Some(v))
+    }
     fn describe_dof(&self, dof: usize) -> String {
         format!("mass {dof} displacement")
+    }
+}
+
+impl Chain {
+    /// Kinetic plus spring energy `½vᵀMv + V(q)` (nonlinear springs included).
+    pub fn total_energy(&mut self, q: &[f64], v: &[f64]) -> f64 {
+        let mut f = vec![0.0; self.n];
+        let pot = self.potential(q, &mut f).unwrap().unwrap();
+        let m = self.dense(&self.mass);
+        let mut t = 0.0;
+        for i in 0..self.n {
+            for j in 0..self.n {
+                t += 0.5 * v[i] * m[i][j] * v[j];
+            }
+        }
+        t + pot
+    }
+}
+
+/// Elastic pendulum in the plane: unit point mass on a spring of stiffness `k` and rest length
+/// `length` hung from the origin, gravity `g` along −y. Cartesian unknowns (x, y), dense 2×2
+/// pattern. With `k` large this is the classic stiff nonlinear test on which the trapezoidal rule
+/// loses its energy balance (Simo & Tarnow 1992).
+pub struct SpringPendulum {
+    pub k: f64,
+    pub length: f64,
+    pub g: f64,
+}
+
+impl SpringPendulum {
+    pub fn energy(&self, q: &[f64], v: &[f64]) -> f64 {
+        let r = (q[0] * q[0] + q[1] * q[1]).sqrt();
+        0.5 * (v[0] * v[0] + v[1] * v[1]) + 0.5 * self.k * (r - self.length).powi(2) + self.g * q[1]
+    }
+}
+
+impl SecondOrderSystem for SpringPendulum {
+    fn dof(&self) -> usize {
+        2
+    }
+    fn pattern(&self) -> Pattern<'_> {
+        Pattern { col_ptr: &[0, 2, 4], row_idx: &[0, 1, 0, 1] }
+    }
+    fn mass(&self) -> &[f64] {
+        &[1.0, 0.0, 0.0, 1.0]
+    }
+    fn evaluate(
+        &mut self,
+        q: &[f64],
+        _v: &[f64],
+        _t: f64,
+        _request: Request,
+        out: &mut Evaluation,
+    ) -> Result<(), Box<dyn std::error::Error + Send + Sync>> {
+        let r = (q[0] * q[0] + q[1] * q[1]).sqrt();
+        let n = [q[0] / r, q[1] / r];
+        let s = self.k * (r - self.length);
+        out.force[0] = -s * n[0];
+        out.force[1] = -s * n[1] - self.g;
+        // K = k n nᵀ + (s / r)(I − n nᵀ), column-major on the dense pattern.
+        for j in 0..2 {
+            for i in 0..2 {
+                let delta = if i == j { 1.0 } else { 0.0 };
+                out.stiffness[2 * j + i] = self.k * n[i] * n[j] + s / r * (delta - n[i] * n[j]);
+            }
+        }
+        out.damping.fill(0.0);
+        Ok(())
+    }
+    fn potential(
+        &mut self,
+        q: &[f64],
+        force: &mut [f64],
+    ) -> Result<Option<f64>, Box<dyn std::error::Error + Send + Sync>> {
+        let r = (q[0] * q[0] + q[1] * q[1]).sqrt();
+        let s = self.k * (r - self.length);
+        force[0] = -s * q[0] / r;
+        force[1] = -s * q[1] / r - self.g;
+        Ok(Some(0.5 * self.k * (r - self.length).powi(2) + self.g * q[1]))
     }
 }
 
