@@ -62,6 +62,12 @@ impl From<TsdaError> for ConnectorError {
 ///         if let Some(c) = out.damping { c.fill(0.0); }
 ///         Ok(ConnectorEnergy { potential: 0.5 * self.stiffness * d.norm_squared(), ..Default::default() })
 ///     }
+///     // Optional: lets energy-conserving integration use the model.
+///     fn conservative(&self, e: &[Vec3], force: &mut [Vec3]) -> Result<Option<f64>, ConnectorError> {
+///         let d = e[0] - self.anchor;
+///         force[0] = -self.stiffness * d;
+///         Ok(Some(0.5 * self.stiffness * d.norm_squared()))
+///     }
 /// }
 /// let tether = Tether { slots: [SlotRef::plain(0)], anchor: Vec3::zeros(), stiffness: 2.0 };
 /// let mut f = [Vec3::zeros()];
@@ -85,6 +91,14 @@ pub trait Connector: Send + Sync {
     /// The fold angle this connector measures, if it is a crease connector.
     fn fold_angle(&self, _e: &[Vec3]) -> Option<f64> {
         None
+    }
+
+    /// The conservative part of the force: writes `Q_c = −∂V/∂e` into `force` and returns the
+    /// potential `V(e)` (dampers, actuators and time-dependent loads left out; a connector with
+    /// none of its own returns `Some(0.0)` and zero force). Energy-conserving integration needs it
+    /// of every connector; the default `Ok(None)` ("not known") makes such a run refuse the model.
+    fn conservative(&self, _e: &[Vec3], _force: &mut [Vec3]) -> Result<Option<f64>, ConnectorError> {
+        Ok(None)
     }
 }
 
@@ -168,6 +182,14 @@ impl<L: MomentLaw> Connector for CreaseConnector<L> {
 
     fn fold_angle(&self, e: &[Vec3]) -> Option<f64> {
         tsda::fold_angle(&e[0], &e[1], &e[2]).ok()
+    }
+
+    fn conservative(&self, e: &[Vec3], force: &mut [Vec3]) -> Result<Option<f64>, ConnectorError> {
+        let Some(c) = self.tsda.conservative_force(&[e[0], e[1], e[2]])? else {
+            return Ok(None);
+        };
+        force[..3].copy_from_slice(&c.force);
+        Ok(Some(c.potential))
     }
 }
 
@@ -256,6 +278,23 @@ impl<L: MomentLaw> Connector for RevoluteConnector<L> {
             dissipated_power: r.dissipated_power,
             actuator_power: r.actuator_power,
         })
+    }
+
+    fn conservative(&self, e: &[Vec3], force: &mut [Vec3]) -> Result<Option<f64>, ConnectorError> {
+        let zero = [Vec3::zeros(); 2];
+        let node = |k: usize| tsda::TsdaEnd::Node { coordinates: [e[k], e[k + 1]], velocities: zero };
+        let (end_i, end_j, first) = match self.ground {
+            Some(g) => (tsda::TsdaEnd::Ground(g), node(0), 1usize),
+            None => (node(0), node(2), 0usize),
+        };
+        let Some(c) = self.tsda.conservative_force(&end_i, &end_j)? else {
+            return Ok(None);
+        };
+        for a in 0..self.slots.len() {
+            let b = a + 2 * first;
+            force[a] = c.force[b / 2][b % 2];
+        }
+        Ok(Some(c.potential))
     }
 
     fn fold_angle(&self, _e: &[Vec3]) -> Option<f64> {

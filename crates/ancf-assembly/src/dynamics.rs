@@ -49,6 +49,10 @@ impl solver::SecondOrderSystem for Assembled {
         Ok(())
     }
 
+    fn potential(&mut self, q: &[f64], force: &mut [f64]) -> Result<Option<f64>, solver::SystemError> {
+        Ok(Some(self.system.potential(&mut self.workspace, q, force)?))
+    }
+
     fn dof_scale(&self, dof: usize) -> f64 {
         self.system.dof_scale(dof)
     }

@@ -112,6 +112,10 @@ pub enum AssemblyError {
         /// Cause.
         source: ancf_element::ElementError,
     },
+    /// The model has no time-independent potential energy (needed by energy-conserving
+    /// integration).
+    #[error("no potential energy for energy-conserving integration: {0}")]
+    NoPotential(String),
     /// A connector could not be evaluated (e.g. a degenerate crease).
     #[error("connector {connector} at t = {time}: {message}")]
     Connector {

@@ -439,4 +439,9 @@ impl Connector for NodalMoment {
         let power = q[0].dot(&v[0]) + q[1].dot(&v[1]);
         Ok(ConnectorEnergy { potential: 0.0, dissipated_power: 0.0, actuator_power: power })
     }
+    fn conservative(&self, _e: &[Vec3], force: &mut [Vec3]) -> Result<Option<f64>, ConnectorError> {
+        // An applied moment history has no potential: all of it is external work.
+        force[..2].fill(Vec3::zeros());
+        Ok(Some(0.0))
+    }
 }

@@ -554,6 +554,104 @@ impl System {
         Ok(())
     }
 
+    /// The conservative part of the force and its potential (for energy-conserving integration):
+    /// writes `Q_c = −∂V/∂q` on the free DOF into `force` and returns
+    /// `V = Σ elastic energy + Σ connector potentials + gravity potential` (the same terms as
+    /// [`System::energy`] reports). Dampers, actuators, applied moments and point forces are the
+    /// non-conservative rest. Allocates nothing.
+    ///
+    /// # Errors
+    /// [`AssemblyError::NoPotential`] if the model is not autonomous (prescribed motion, a gravity
+    /// factor history) or a connector does not know its potential;
+    /// [`AssemblyError::Connector`] if a connector cannot be evaluated.
+    pub fn potential(&self, ws: &mut Workspace, q: &[f64], force: &mut [f64]) -> Result<f64, AssemblyError> {
+        if self.model.gravity_factor.is_some() {
+            return Err(AssemblyError::NoPotential("gravity follows a load-factor history".into()));
+        }
+        if let Some((g, _, _)) = self.fixed.iter().find(|f| matches!(f.2, FixedValue::Prescribed(_))) {
+            let what = self.model.gvecs[*g].node.map_or(format!("unknown {g}"), |n| format!("node {n}"));
+            return Err(AssemblyError::NoPotential(format!("{what} follows a prescribed motion")));
+        }
+        // Velocities do not enter: expand with the free DOF as positions and zero rates.
+        self.expand_positions(ws, q);
+        force.fill(0.0);
+        let mut potential = 0.0;
+        let Workspace { q: full_q, locals, parallel, .. } = ws;
+        let full_q = &*full_q;
+        let elements = &self.model.elements;
+        for start in (0..elements.len()).step_by(locals.len()) {
+            let end = (start + locals.len()).min(elements.len());
+            let work = |(local, el): (&mut Local, &crate::ModelElement)| {
+                let n = el.slots.len();
+                for (k, s) in el.slots.iter().enumerate() {
+                    local.e[k] = s.coeff * full_q[s.gvec];
+                }
+                local.energy = el.element.energy(&local.e[..n]);
+                el.element.internal_force(&local.e[..n], &mut local.f[..n]);
+            };
+            if *parallel && end - start >= PARALLEL_MIN {
+                locals[..end - start].par_iter_mut().zip(elements[start..end].par_iter()).for_each(work);
+            } else {
+                locals[..end - start].iter_mut().zip(elements[start..end].iter()).for_each(work);
+            }
+            for (local, ei) in locals.iter().zip(start..end) {
+                let el = &elements[ei];
+                potential += local.energy.membrane + local.energy.bending;
+                let rows = &self.element_rows[ei];
+                for i in 0..3 * el.slots.len() {
+                    if rows[i] != NONE {
+                        force[rows[i] as usize] -= el.slots[i / 3].coeff * local.f[i / 3][i % 3];
+                    }
+                }
+            }
+        }
+        let local = &mut locals[0];
+        for (ci, con) in self.model.connectors.iter().enumerate() {
+            let slots = con.slots();
+            let n = slots.len();
+            for (k, s) in slots.iter().enumerate() {
+                local.e[k] = s.coeff * full_q[s.gvec];
+            }
+            let v = con
+                .conservative(&local.e[..n], &mut local.f[..n])
+                .map_err(|e| AssemblyError::Connector { connector: ci, time: f64::NAN, message: e.0 })?
+                .ok_or_else(|| AssemblyError::NoPotential(format!("connector {ci} does not provide its potential")))?;
+            potential += v;
+            let rows = &self.connector_rows[ci];
+            for i in 0..3 * n {
+                if rows[i] != NONE {
+                    force[rows[i] as usize] += slots[i / 3].coeff * local.f[i / 3][i % 3];
+                }
+            }
+        }
+        if self.model.gravity.is_some() {
+            for (f, g) in force.iter_mut().zip(&self.gravity_free) {
+                *f += g;
+            }
+            for (g, f) in self.gravity_full.iter().enumerate() {
+                potential -= f.dot(&(full_q[g] - self.model.gvecs[g].reference));
+            }
+        }
+        Ok(potential)
+    }
+
+    /// Positions of the full state from the free DOF (fixed unknowns at their reference values;
+    /// only for models without prescribed motion).
+    fn expand_positions(&self, ws: &mut Workspace, q: &[f64]) {
+        for (g, idx) in self.dof_index.iter().enumerate() {
+            for c in 0..3 {
+                if idx[c] != NONE {
+                    ws.q[g][c] = q[idx[c] as usize];
+                }
+            }
+        }
+        for (g, c, value) in &self.fixed {
+            if let FixedValue::Reference = value {
+                ws.q[*g][*c] = self.model.gvecs[*g].reference[*c];
+            }
+        }
+    }
+
     /// Energy split and powers at a state (computed from the elements, connectors and masses, not
     /// from the integrator, so that an energy balance can check the integrator).
     pub fn energy(&self, ws: &mut Workspace, q: &[f64], v: &[f64], t: f64) -> Result<EnergyReport, AssemblyError> {

@@ -306,3 +306,91 @@ fn ground_tsda_restores_rotation_about_its_axis() {
     assert!(tangent_error(&system, &q, &v, 0.0, &e.stiffness, false, 1e-7) < 1e-6);
     assert!(tangent_error(&system, &q, &v, 0.0, &e.damping, true, 1e-4) < 1e-6);
 }
+
+/// Largest |Q_c + ∂V/∂q| by central differences of `System::potential`, relative to max |Q_c|.
+fn potential_gradient_error(system: &System, q: &[f64]) -> f64 {
+    let mut ws = system.workspace();
+    let mut qc = vec![0.0; q.len()];
+    system.potential(&mut ws, q, &mut qc).unwrap();
+    let scale = qc.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let mut scratch = vec![0.0; q.len()];
+    let mut worst = 0.0f64;
+    for i in 0..q.len() {
+        let h = 1e-6 * system.dof_scale(i);
+        let mut qp = q.to_vec();
+        qp[i] += h;
+        let vp = system.potential(&mut ws, &qp, &mut scratch).unwrap();
+        qp[i] -= 2.0 * h;
+        let vm = system.potential(&mut ws, &qp, &mut scratch).unwrap();
+        worst = worst.max((qc[i] + (vp - vm) / (2.0 * h)).abs() / scale);
+    }
+    worst
+}
+
+#[test]
+fn conservative_part_is_minus_the_gradient_of_the_potential() {
+    // Every contribution present (plates, crease springs with dampers and actuator, gravity, point
+    // force, nodal moment): V is the sum the energy report gives, and Q_c = −∂V/∂q.
+    for terms in [PlateTerms::default(), PlateTerms { membrane: false, bending: false }] {
+        let system = loaded_fold(terms);
+        let (q, v) = perturbed(&system, 11, 0.05);
+        let mut ws = system.workspace();
+        let mut qc = vec![0.0; q.len()];
+        let pot = system.potential(&mut ws, &q, &mut qc).unwrap();
+        let e = system.energy(&mut ws, &q, &v, 0.3).unwrap();
+        let sum = e.membrane + e.bending + e.connector_potential + e.gravity_potential;
+        assert_relative_eq!(pot, sum, max_relative = 1e-12, epsilon = 1e-300);
+        let err = potential_gradient_error(&system, &q);
+        assert!(err < 1e-6, "{terms:?}: Q_c vs −∂V/∂q {err:e}");
+    }
+    // Without damper, actuator and applied loads the conservative part is the whole force at rest.
+    let (mut model, _) = fold_model(60.0, [2, 2], PlateSettings::default());
+    model.add_crease_tsdas(&springs(0.0, Actuation::None)).unwrap();
+    model.set_gravity(Vec3::new(0.0, 0.0, -9810.0)).unwrap();
+    let system = System::new(model).unwrap();
+    let (q, _) = perturbed(&system, 13, 0.05);
+    let zero = vec![0.0; q.len()];
+    let full = force_only(&system, &q, &zero, 0.7);
+    let mut qc = vec![0.0; q.len()];
+    system.potential(&mut system.workspace(), &q, &mut qc).unwrap();
+    let scale = full.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    for (a, b) in qc.iter().zip(&full) {
+        assert!((a - b).abs() <= 1e-13 * scale, "{a} vs {b}");
+    }
+}
+
+#[test]
+fn potential_of_a_ground_tsda_and_refusal_of_non_autonomous_models() {
+    let pm = origami_patterns::plate([0.1, 0.02], [2, 1], 90.0).unwrap().mesh().unwrap();
+    let pivot = pm.set("corner-x0y0").unwrap()[0];
+    let mut model = Model::from_sheet(pm.mesh.clone(), pet(), PlateSettings::default()).unwrap();
+    model.support(pivot, SupportKind::Pinned).unwrap();
+    let corner_slots = {
+        let el = model.elements().iter().find(|e| e.nodes[0] == pivot).unwrap();
+        [el.slots[1], el.slots[2]]
+    };
+    let r = model.reference_state();
+    let reference = corner_slots.map(|s| s.coeff * r[s.gvec]);
+    let law = tsda::LinearSpringDamper::new(1000.0, 0.5).with_actuator(Actuation::Constant(0.2));
+    let tsda = ancf_assembly::RevoluteConnector::to_ground(law, Vec3::z(), corner_slots, reference).unwrap();
+    model.add_connector(Box::new(tsda)).unwrap();
+    let system = System::new(model).unwrap();
+    let (q, _) = perturbed(&system, 17, 0.001);
+    let err = potential_gradient_error(&system, &q);
+    assert!(err < 1e-6, "ground TSDA: Q_c vs −∂V/∂q {err:e}");
+    // A prescribed motion makes the potential time-dependent: refused with a reason.
+    let (mut model, pm) = fold_model(30.0, [2, 2], PlateSettings::default());
+    let corner = origami_patterns::nearest_flat(&pm.mesh, [20.0, 40.0]).unwrap();
+    model.prescribe_position(corner, Arc::new(Ramp)).unwrap();
+    let system = System::new(model).unwrap();
+    let q = system.reference_free();
+    let err = system.potential(&mut system.workspace(), &q, &mut vec![0.0; q.len()]).unwrap_err();
+    assert!(err.to_string().contains("prescribed motion"), "{err}");
+    // So does a gravity factor history (the static solver's load factor).
+    let (mut model, _) = fold_model(30.0, [2, 2], PlateSettings::default());
+    model.set_gravity(Vec3::new(0.0, 0.0, -9810.0)).unwrap();
+    model.set_gravity_factor(Arc::new(|t| t));
+    let system = System::new(model).unwrap();
+    let q = system.reference_free();
+    assert!(system.potential(&mut system.workspace(), &q, &mut vec![0.0; q.len()]).is_err());
+}

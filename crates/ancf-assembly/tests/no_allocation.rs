@@ -64,5 +64,12 @@ fn evaluation_allocates_nothing_after_setup() {
         }
         let count = ALLOCATIONS.load(Ordering::Relaxed) - before;
         assert_eq!(count, 0, "parallel = {parallel}: {count} allocations in 5 evaluations");
+        // The potential and conservative force (energy-conserving integration) likewise.
+        let before = ALLOCATIONS.load(Ordering::Relaxed);
+        for _ in 0..5 {
+            system.potential(&mut ws, &q, &mut f).unwrap();
+        }
+        let count = ALLOCATIONS.load(Ordering::Relaxed) - before;
+        assert_eq!(count, 0, "parallel = {parallel}: {count} allocations in 5 potential evaluations");
     }
 }

@@ -5,7 +5,7 @@ use nalgebra::{Matrix3, Vector3};
 
 use crate::error::TsdaError;
 use crate::fold_angle::{fold_angle, fold_angle_derivatives, fold_angle_gradient, wrap_angle};
-use crate::moment::{LinearSpringDamper, MomentLaw, MomentValue};
+use crate::moment::{ConservativeForce, LinearSpringDamper, MomentLaw, MomentValue};
 
 /// Coordinates and velocities of one crease node, ordered `(r_x, y_a, y_b)`:
 /// the shared along-crease gradient (`crease_tangent`) and the transverse gradients
@@ -120,6 +120,24 @@ impl<L: MomentLaw> CreaseTsda<L> {
         Ok(self.law.potential(wrap_angle(th - self.rest_angle)))
     }
 
+    /// The conservative part: spring energy `V(ψ)` and `Q_c = −M_e(ψ) ∇θ` (no damper, no
+    /// actuator), or `None` if the law has no potential.
+    ///
+    /// # Errors
+    /// As [`fold_angle`].
+    pub fn conservative_force(
+        &self,
+        coordinates: &[Vector3<f64>; 3],
+    ) -> Result<Option<ConservativeForce<[Vector3<f64>; 3]>>, TsdaError> {
+        let [rx, ya, yb] = coordinates;
+        let g = fold_angle_gradient(rx, ya, yb)?;
+        let psi = wrap_angle(g.angle - self.rest_angle);
+        let (Some(v), Some(m)) = (self.law.potential(psi), self.law.elastic_moment(psi)) else {
+            return Ok(None);
+        };
+        Ok(Some(ConservativeForce { potential: v, force: g.gradient.map(|x| -m * x) }))
+    }
+
     /// Force only (no Hessian): `θ`, `θ̇`, `M`, `Q = −M∇θ`.
     ///
     /// # Errors
@@ -209,6 +227,36 @@ mod tests {
 
     fn law() -> LinearSpringDamper {
         LinearSpringDamper::new(0.752, 0.3).with_actuator(Actuation::Constant(-0.1))
+    }
+
+    #[test]
+    fn conservative_force_is_minus_the_gradient_of_the_spring_energy() {
+        // Q_c = −∂V/∂e by central differences of V, and Q_c = the full force once the damper
+        // and the actuator are switched off; the damped, actuated law keeps the same Q_c.
+        let mut rng = Rng::new(29);
+        let h = 1e-6;
+        let mut worst = 0.0f64;
+        for _ in 0..20 {
+            let e = random_crease(&mut rng);
+            let th = fold_angle(&e[0], &e[1], &e[2]).unwrap();
+            let rest = th - rng.range(-1.0, 1.0);
+            let tsda = CreaseTsda::new(law(), rest);
+            let ConservativeForce { potential: v, force: qc } = tsda.conservative_force(&e).unwrap().unwrap();
+            assert_relative_eq!(v, tsda.potential(&e).unwrap().unwrap(), max_relative = 1e-14);
+            let spring = CreaseTsda::new(LinearSpringDamper::new(law().stiffness, 0.0), rest);
+            let full = spring.force(&CreaseState { coordinates: e, velocities: [Vector3::zeros(); 3] }, 0.0).unwrap();
+            for b in 0..3 {
+                assert_abs_diff_eq!((qc[b] - full.force[b]).amax(), 0.0, epsilon = 1e-14);
+                for c in 0..3 {
+                    let mut d = [Vector3::zeros(); 3];
+                    d[b][c] = 1.0;
+                    let vp = tsda.potential(&add(&e, &d, h)).unwrap().unwrap();
+                    let vm = tsda.potential(&add(&e, &d, -h)).unwrap().unwrap();
+                    worst = worst.max((-(vp - vm) / (2.0 * h) - qc[b][c]).abs() / (1.0 + qc[b][c].abs()));
+                }
+            }
+        }
+        assert!(worst < 1e-7, "{worst}");
     }
 
     #[test]

@@ -8,7 +8,7 @@ use nalgebra::{Matrix3, Quaternion, SMatrix, UnitQuaternion, Vector3};
 
 use crate::error::TsdaError;
 use crate::fold_angle::{all_finite, skew, wrap_angle, PARALLEL_TOLERANCE};
-use crate::moment::{LinearSpringDamper, MomentLaw, MomentValue};
+use crate::moment::{ConservativeForce, LinearSpringDamper, MomentLaw, MomentValue};
 
 /// Relative central-difference step of [`RevoluteTsda::evaluate`]'s tangent `K`;
 /// the absolute step of a node is this times `max(|r_x|, |r_y|)` of that node.
@@ -284,6 +284,9 @@ pub struct RevoluteTsdaResponse {
     pub actuator_power: f64,
 }
 
+/// Per-node blocks `[[i.r_x, i.r_y], [j.r_x, j.r_y]]` of a revolute TSDA's force or gradient.
+pub type NodeBlocks = [[Vector3<f64>; 2]; 2];
+
 /// A revolute-type general TSDA (seed Eqs. 10–13): moment law acting on the signed
 /// rotation of end `j` relative to end `i` about `axis` (fixed in the triad of end `i`,
 /// local components). `Q = −M ∂θ/∂e`.
@@ -393,6 +396,24 @@ impl<L: MomentLaw> RevoluteTsda<L> {
     /// [`TsdaError::RevoluteAngleUndefined`], [`TsdaError::NonFiniteInput`].
     pub fn angle(&self, end_i: &TsdaEnd, end_j: &TsdaEnd) -> Result<RevoluteAngle, TsdaError> {
         self.angle_at(end_i, None, end_j, None)
+    }
+
+    /// The conservative part: spring energy `V(ψ)` and `Q_c = −M_e(ψ) ∂θ/∂e` (blocks as in
+    /// [`RevoluteTsdaResponse::force`]), or `None` if the law has no potential.
+    ///
+    /// # Errors
+    /// As [`RevoluteTsda::angle`].
+    pub fn conservative_force(
+        &self,
+        end_i: &TsdaEnd,
+        end_j: &TsdaEnd,
+    ) -> Result<Option<ConservativeForce<NodeBlocks>>, TsdaError> {
+        let ra = self.angle(end_i, end_j)?;
+        let psi = wrap_angle(ra.angle - self.rest_angle);
+        let (Some(v), Some(m)) = (self.law.potential(psi), self.law.elastic_moment(psi)) else {
+            return Ok(None);
+        };
+        Ok(Some(ConservativeForce { potential: v, force: ra.gradient.map(|b| b.map(|x| -m * x)) }))
     }
 
     fn force_at(
@@ -658,6 +679,37 @@ mod tests {
         match e {
             TsdaEnd::Node { velocities, .. } => TsdaEnd::Node { coordinates: c, velocities: *velocities },
             g => *g,
+        }
+    }
+
+    #[test]
+    fn revolute_conservative_force_is_the_spring_part() {
+        // With damper and actuator: Q_c equals the force of the bare spring at rest velocities
+        // (whose gradient is FD-checked below), and V is the law's ½kψ².
+        let mut rng = Rng::new(57);
+        let mut tested = 0;
+        while tested < 10 {
+            let (ei, ej) = random_pair(&mut rng);
+            let axis = rng.vec3();
+            let full = LinearSpringDamper::new(0.8, 0.2).with_actuator(crate::moment::Actuation::Constant(0.3));
+            let probe = RevoluteTsda::new(LinearSpringDamper::new(0.8, 0.0), axis, 0.0);
+            let Ok(ra) = probe.angle(&ei, &ej) else { continue };
+            if ra.angle.abs() > 2.8 {
+                continue;
+            }
+            tested += 1;
+            let rest = ra.angle - 0.4;
+            let ConservativeForce { potential: v, force: qc } =
+                RevoluteTsda::new(full, axis, rest).conservative_force(&ei, &ej).unwrap().unwrap();
+            let at_rest = |e: &TsdaEnd| TsdaEnd::Node { coordinates: coords(e), velocities: [Vector3::zeros(); 2] };
+            let spring = RevoluteTsda::new(LinearSpringDamper::new(0.8, 0.0), axis, rest);
+            let r = spring.evaluate(&at_rest(&ei), &at_rest(&ej), 0.0).unwrap();
+            approx::assert_relative_eq!(v, 0.5 * 0.8 * r.angle_deviation.powi(2), max_relative = 1e-14);
+            for a in 0..2 {
+                for b in 0..2 {
+                    approx::assert_abs_diff_eq!((qc[a][b] - r.force[a][b]).amax(), 0.0, epsilon = 1e-14);
+                }
+            }
         }
     }
 

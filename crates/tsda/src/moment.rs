@@ -75,6 +75,13 @@ pub trait MomentLaw: Send + Sync {
         0.0
     }
 
+    /// The elastic (conservative) moment `M_e(ψ) = dV/dψ`, if the law has a potential: what is
+    /// left of `M` without damper and actuator. Used by energy-conserving integration.
+    /// Default: `M(ψ, 0, 0) − M_t(0)` when [`potential`](Self::potential) is known, else `None`.
+    fn elastic_moment(&self, psi: f64) -> Option<f64> {
+        self.potential(psi).map(|_| self.evaluate(psi, 0.0, 0.0).moment - self.actuator_moment(0.0))
+    }
+
     /// Power dissipated by the damper part, `M_d θ̇ ≥ 0` for a passive damper.
     ///
     /// Default: `(M(ψ, θ̇, t) − M(ψ, 0, t)) θ̇` (one extra evaluation).
@@ -89,6 +96,9 @@ impl<L: MomentLaw + ?Sized> MomentLaw for Box<L> {
     }
     fn potential(&self, psi: f64) -> Option<f64> {
         (**self).potential(psi)
+    }
+    fn elastic_moment(&self, psi: f64) -> Option<f64> {
+        (**self).elastic_moment(psi)
     }
     fn actuator_moment(&self, time: f64) -> f64 {
         (**self).actuator_moment(time)
@@ -105,12 +115,25 @@ impl<L: MomentLaw + ?Sized> MomentLaw for std::sync::Arc<L> {
     fn potential(&self, psi: f64) -> Option<f64> {
         (**self).potential(psi)
     }
+    fn elastic_moment(&self, psi: f64) -> Option<f64> {
+        (**self).elastic_moment(psi)
+    }
     fn actuator_moment(&self, time: f64) -> f64 {
         (**self).actuator_moment(time)
     }
     fn dissipated_power(&self, psi: f64, rate: f64, time: f64) -> f64 {
         (**self).dissipated_power(psi, rate, time)
     }
+}
+
+/// The conservative part of a TSDA's generalized force: the spring energy `V(ψ)` and
+/// `Q_c = −M_e(ψ) ∂θ/∂e` (damper and actuator left out), for energy-conserving integration.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ConservativeForce<F> {
+    /// `V(ψ)`.
+    pub potential: f64,
+    /// `Q_c`, laid out like the TSDA's full force.
+    pub force: F,
 }
 
 /// A validated piecewise-linear table of `(t, M)` points: strictly increasing finite
@@ -274,6 +297,9 @@ impl MomentLaw for LinearSpringDamper {
     }
     fn potential(&self, psi: f64) -> Option<f64> {
         Some(0.5 * self.stiffness * psi * psi)
+    }
+    fn elastic_moment(&self, psi: f64) -> Option<f64> {
+        Some(self.stiffness * psi)
     }
     fn actuator_moment(&self, time: f64) -> f64 {
         self.actuator.moment(time)
