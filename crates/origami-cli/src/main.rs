@@ -121,9 +121,11 @@ fn check(args: &[String]) -> Result<String, CliError> {
             "integrator: generalized-alpha (rho_inf {rho_inf}), step {} s, duration {} s\n",
             i.time_step, i.duration
         ),
-        origami_scene::IntegratorKind::Newmark { beta, gamma } => format!(
-            "integrator: newmark (beta {beta}, gamma {gamma}), step {} s, duration {} s\n",
-            i.time_step, i.duration
+        origami_scene::IntegratorKind::Newmark { beta, gamma, energy_conserving } => format!(
+            "integrator: newmark (beta {beta}, gamma {gamma}{}), step {} s, duration {} s\n",
+            if energy_conserving { ", energy-conserving mean-value form" } else { "" },
+            i.time_step,
+            i.duration
         ),
         origami_scene::IntegratorKind::Static { load_steps } => {
             format!("integrator: static, {load_steps} load steps (gravity and loads scaled by the load factor)\n")

@@ -70,6 +70,13 @@ impl SecondOrderSystem for Sys<'_> {
         self.evaluate_time += start.elapsed();
         r.map_err(|e| Box::new(e) as SystemError)
     }
+    fn potential(&mut self, q: &[f64], force: &mut [f64]) -> std::result::Result<Option<f64>, SystemError> {
+        let start = Instant::now();
+        let r = self.system.potential(&mut self.ws, q, force);
+        self.evaluations += 1;
+        self.evaluate_time += start.elapsed();
+        r.map(Some).map_err(|e| Box::new(e) as SystemError)
+    }
     fn dof_scale(&self, dof: usize) -> f64 {
         self.system.dof_scale(dof)
     }
@@ -504,7 +511,9 @@ fn integrator_json(kind: &IntegratorKind, s: &origami_scene::IntegratorSettings)
     };
     let mut v = match *kind {
         IntegratorKind::GeneralizedAlpha { rho_inf } => json!({"kind": "generalized-alpha", "rho_inf": rho_inf}),
-        IntegratorKind::Newmark { beta, gamma } => json!({"kind": "newmark", "beta": beta, "gamma": gamma}),
+        IntegratorKind::Newmark { beta, gamma, energy_conserving } => {
+            json!({"kind": "newmark", "beta": beta, "gamma": gamma, "energy_conserving": energy_conserving})
+        }
         IntegratorKind::Static { load_steps } => json!({"kind": "static", "load_steps": load_steps}),
     };
     if let Value::Object(m) = &mut v {
@@ -575,7 +584,7 @@ pub fn run(args: &RunArgs) -> std::result::Result<String, CliError> {
                 }
             })
         }
-        IntegratorKind::Newmark { beta, gamma } => {
+        IntegratorKind::Newmark { beta, gamma, .. } => {
             let h = settings.time_step;
             Some(IterationCoefficients { mass: 1.0 / (beta * h * h), damping: gamma / (beta * h), stiffness: 1.0 })
         }
@@ -657,7 +666,10 @@ pub fn run(args: &RunArgs) -> std::result::Result<String, CliError> {
                         GeneralizedAlpha::new(&sys, rho_inf, GeneralizedAlphaForm::ArnoldBruls, newton)
                             .map(|i| Box::new(i) as Box<dyn Integrator>)
                     }
-                    IntegratorKind::Newmark { beta, gamma } => {
+                    IntegratorKind::Newmark { energy_conserving: true, .. } => {
+                        Newmark::energy_conserving(&sys, newton).map(|i| Box::new(i) as Box<dyn Integrator>)
+                    }
+                    IntegratorKind::Newmark { beta, gamma, energy_conserving: false } => {
                         Newmark::new(&sys, beta, gamma, newton).map(|i| Box::new(i) as Box<dyn Integrator>)
                     }
                     IntegratorKind::Static { .. } => unreachable_static(),

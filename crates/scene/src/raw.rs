@@ -162,6 +162,7 @@ pub(crate) struct RawIntegrator {
     pub max_iterations: V,
     pub max_step_halvings: V,
     pub adaptive: V,
+    pub energy_conserving: V,
 }
 
 #[derive(Deserialize, Debug)]

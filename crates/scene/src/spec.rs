@@ -303,6 +303,9 @@ pub enum IntegratorKind {
         beta: f64,
         /// γ.
         gamma: f64,
+        /// The energy-conserving mean-value form of average acceleration (β = ¼, γ = ½ only;
+        /// `solver::integrator::Newmark::energy_conserving`).
+        energy_conserving: bool,
     },
     /// Static Newton with load stepping.
     Static {
@@ -1074,7 +1077,7 @@ fn integrator(cx: &Cx, raw: &Spanned<RawIntegrator>) -> Result<IntegratorSetting
         cx.req("integrator.kind", &r.kind, line, "generalized-alpha | newmark | static")?,
         &["generalized-alpha", "newmark", "static"],
     )?;
-    let keys: [(&str, &V); 12] = [
+    let keys: [(&str, &V); 13] = [
         ("kind", &r.kind),
         ("rho_inf", &r.rho_inf),
         ("beta", &r.beta),
@@ -1087,6 +1090,7 @@ fn integrator(cx: &Cx, raw: &Spanned<RawIntegrator>) -> Result<IntegratorSetting
         ("max_iterations", &r.max_iterations),
         ("max_step_halvings", &r.max_step_halvings),
         ("adaptive", &r.adaptive),
+        ("energy_conserving", &r.energy_conserving),
     ];
     let common = ["kind", "newton", "tolerance", "max_iterations", "max_step_halvings"];
     let with = |extra: &[&'static str]| -> Vec<&str> { common.iter().chain(extra).copied().collect() };
@@ -1124,7 +1128,12 @@ fn integrator(cx: &Cx, raw: &Spanned<RawIntegrator>) -> Result<IntegratorSetting
             (IntegratorKind::GeneralizedAlpha { rho_inf }, dt, d, a)
         }
         "newmark" => {
-            cx.only("integrator", kind, &keys, &with(&["beta", "gamma", "time_step", "duration", "adaptive"]))?;
+            cx.only(
+                "integrator",
+                kind,
+                &keys,
+                &with(&["beta", "gamma", "time_step", "duration", "adaptive", "energy_conserving"]),
+            )?;
             let beta = match &r.beta {
                 None => 0.25,
                 Some(v) => {
@@ -1141,8 +1150,20 @@ fn integrator(cx: &Cx, raw: &Spanned<RawIntegrator>) -> Result<IntegratorSetting
                     "must lie in [0.5, 1]",
                 )?,
             };
+            let energy_conserving = cx.boolean("integrator.energy_conserving", &r.energy_conserving, false)?;
+            if energy_conserving && (beta != 0.25 || gamma != 0.5) {
+                let at = r.energy_conserving.as_ref().map_or(line, |v| cx.line(v));
+                return Err(cx.invalid(
+                    "integrator.energy_conserving",
+                    at,
+                    format!(
+                        "the energy-conserving form is average acceleration (beta = 0.25, gamma = 0.5), \
+                         got beta = {beta}, gamma = {gamma}"
+                    ),
+                ));
+            }
             let (dt, d, a) = dynamic(cx)?;
-            (IntegratorKind::Newmark { beta, gamma }, dt, d, a)
+            (IntegratorKind::Newmark { beta, gamma, energy_conserving }, dt, d, a)
         }
         _ => {
             cx.only("integrator", kind, &keys, &with(&["load_steps"]))?;

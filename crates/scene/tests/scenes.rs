@@ -136,6 +136,28 @@ fn wrong_units_and_non_physical_values() {
     expect_error(&src, "supports[0].kind", line);
     let (src, line) = broken("elements_per_facet = [4, 4]", "elements_per_facet = [4, \"4\"]");
     expect_error(&src, "pattern.elements_per_facet[1]", line);
+    // The energy-conserving form exists for average acceleration only, and only for Newmark.
+    let (src, line) = broken(
+        "kind = \"generalized-alpha\"\nrho_inf = 0.8",
+        "kind = \"newmark\"\ngamma = 0.6\nbeta = 0.3025\nenergy_conserving = true",
+    );
+    let e = expect_error(&src, "integrator.energy_conserving", line + 3);
+    assert!(e.to_string().contains("average acceleration"), "{e}");
+    let (src, line) = broken("rho_inf = 0.8", "energy_conserving = true");
+    expect_error(&src, "integrator.energy_conserving", line);
+    let (src, _) = broken("rho_inf = 0.8", "energy_conserving = \"yes\"");
+    assert!(parse(&src).and_then(|s| build(&s)).is_err());
+}
+
+#[test]
+fn energy_conserving_newmark_is_read() {
+    let (src, _) =
+        broken("kind = \"generalized-alpha\"\nrho_inf = 0.8", "kind = \"newmark\"\nenergy_conserving = true");
+    let built = build(&parse(&src).unwrap()).unwrap();
+    assert_eq!(
+        built.settings.integrator.kind,
+        origami_scene::IntegratorKind::Newmark { beta: 0.25, gamma: 0.5, energy_conserving: true }
+    );
 }
 
 #[test]
