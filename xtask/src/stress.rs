@@ -121,18 +121,42 @@ fn max_jump(x: &[f64]) -> f64 {
     x.windows(2).map(|w| (w[1] - w[0]).abs()).fold(0.0, f64::max)
 }
 
-/// A table row: case, criterion, result (PASS/FAIL + numbers), wall time.
+/// A table row: case, criterion, result (PASS/FAIL + numbers), wall time. A contrast row reports
+/// a run that is not a criterion (e.g. the plain trapezoidal rule next to the energy-conserving
+/// form) and is not counted.
 struct Row {
     case: String,
     criterion: String,
     pass: bool,
+    contrast: bool,
     result: String,
     wall: f64,
 }
 
 fn row(rows: &mut Vec<Row>, case: &str, criterion: &str, pass: bool, result: String, wall: f64) {
     eprintln!("    {} {case}: {criterion}: {result}", if pass { "PASS" } else { "FAIL" });
-    rows.push(Row { case: case.into(), criterion: criterion.into(), pass, result, wall });
+    rows.push(Row { case: case.into(), criterion: criterion.into(), pass, contrast: false, result, wall });
+}
+
+fn contrast(rows: &mut Vec<Row>, case: &str, what: &str, result: String, wall: f64) {
+    eprintln!("    (contrast) {case}: {what}: {result}");
+    rows.push(Row { case: case.into(), criterion: what.into(), pass: true, contrast: true, result, wall });
+}
+
+/// The run's status and, if it has an energy file, its largest balance drift relative to the scale.
+fn drift_report(o: &Out) -> String {
+    let drift = energy(o)
+        .ok()
+        .filter(|e| e.balance.len() > 1 && e.scale > 0.0)
+        .map(|e| format!("max |Δ total_balance| = {:.2e} × scale", max_drift(&e.balance) / e.scale))
+        .unwrap_or_else(|| "no energy rows".into());
+    let why = if o.completed() {
+        String::new()
+    } else {
+        let f = o.summary["failure"].as_str().unwrap_or("");
+        format!(" — {}", f.split(": no convergence").next().unwrap_or(f))
+    };
+    format!("{}{why}; {drift}", o.status())
 }
 
 fn not_completed(rows: &mut Vec<Row>, case: &str, o: &Out) {
@@ -154,59 +178,76 @@ fn through_flat(ctx: &mut Ctx, rows: &mut Vec<Row>) -> Result<(), String> {
     let o = ctx.run("through-flat", &s)?;
     if !o.completed() {
         not_completed(rows, case, &o);
-        return Ok(());
+    } else {
+        let th = o.col("probes.csv", "crease.fold_angle")?;
+        let t = o.col("probes.csv", "time")?;
+        let neg = th.iter().position(|&a| a < 0.0);
+        let back = neg.is_some_and(|i| th[i..].iter().any(|&a| a > 0.0));
+        let min = th.iter().cloned().fold(f64::INFINITY, f64::min);
+        row(
+            rows,
+            case,
+            "fold angle changes sign and comes back",
+            neg.is_some() && back,
+            format!("min θ = {:.2}°, back through flat: {back}", min.to_degrees()),
+            o.wall,
+        );
+        let dt = t[1] - t[0];
+        let bound = 2.0 * (2.0 * 9.81 * (1.0 - 20f64.to_radians().cos()) / 0.020).sqrt() * dt;
+        let jump = max_jump(&th);
+        row(rows, case, "row-to-row |Δθ| ≤ 2·θ̇max·Δt", jump <= bound, format!("{jump:.3e} rad ≤ {bound:.3e}"), 0.0);
+        let e = energy(&o)?;
+        let d = max_drift(&e.balance) / e.scale;
+        row(
+            rows,
+            case,
+            "|Δ total_balance| ≤ 1e-4 × scale (energy-conserving Newmark avg. acc., undamped)",
+            d <= 1e-4,
+            format!("{d:.2e} × scale ({:.2e} J)", e.scale),
+            0.0,
+        );
     }
-    let th = o.col("probes.csv", "crease.fold_angle")?;
-    let t = o.col("probes.csv", "time")?;
-    let neg = th.iter().position(|&a| a < 0.0);
-    let back = neg.is_some_and(|i| th[i..].iter().any(|&a| a > 0.0));
-    let min = th.iter().cloned().fold(f64::INFINITY, f64::min);
-    row(
-        rows,
-        case,
-        "fold angle changes sign and comes back",
-        neg.is_some() && back,
-        format!("min θ = {:.2}°, back through flat: {back}", min.to_degrees()),
-        o.wall,
-    );
-    let dt = t[1] - t[0];
-    let bound = 2.0 * (2.0 * 9.81 * (1.0 - 20f64.to_radians().cos()) / 0.020).sqrt() * dt;
-    let jump = max_jump(&th);
-    row(rows, case, "row-to-row |Δθ| ≤ 2·θ̇max·Δt", jump <= bound, format!("{jump:.3e} rad ≤ {bound:.3e}"), 0.0);
-    let e = energy(&o)?;
-    let d = max_drift(&e.balance) / e.scale;
-    row(
-        rows,
-        case,
-        "|Δ total_balance| ≤ 1e-4 × scale (Newmark, undamped)",
-        d <= 1e-4,
-        format!("{d:.2e} × scale ({:.2e} J)", e.scale),
-        0.0,
-    );
-    // The paper's 0.127 mm sheet (t/w = 6.35e-3), same scene at 0.1 ms; halvings capped at 3 to
-    // bound the cost of a blow-up.
+    // The plain trapezoidal rule on the same scene and step.
+    let mut plain = s.clone();
+    data::remove_key(&mut plain, "integrator.energy_conserving");
+    let p = ctx.run("through-flat-trapezoidal", &plain)?;
+    contrast(rows, case, "plain trapezoidal rule, same step", drift_report(&p), p.wall);
+
+    // The paper's 0.127 mm sheet (t/w = 6.35e-3).
     let case = "1 through flat (0.127 mm sheet)";
     let mut thin = s.clone();
     data::set_key(&mut thin, "sheet.thickness", "0.127 mm".into());
-    data::set_key(&mut thin, "integrator.time_step", "0.1 ms".into());
-    data::set_key(&mut thin, "integrator.max_step_halvings", toml::Value::Integer(3));
     let o = ctx.run("through-flat-0.127mm", &thin)?;
     if !o.completed() {
         not_completed(rows, case, &o);
-        return Ok(());
+    } else {
+        let th = o.col("probes.csv", "crease.fold_angle")?;
+        let e = energy(&o)?;
+        let d = max_drift(&e.balance) / e.scale;
+        let neg = th.iter().position(|&a| a < 0.0);
+        let back = neg.is_some_and(|i| th[i..].iter().any(|&a| a > 0.0));
+        let min = th.iter().cloned().fold(f64::INFINITY, f64::min);
+        row(
+            rows,
+            case,
+            "completes; changes sign and comes back; |Δ total_balance| ≤ 1e-4 × scale",
+            back && d <= 1e-4,
+            format!(
+                "{}; min θ {:.2}°, back: {back}; drift {d:.2e} × scale; largest row-to-row |Δθ| {:.3} rad \
+                 (facet flutter at the crease, not held to the rigid-facet bound)",
+                o.status(),
+                min.to_degrees(),
+                max_jump(&th)
+            ),
+            o.wall,
+        );
     }
-    let th = o.col("probes.csv", "crease.fold_angle")?;
-    let e = energy(&o)?;
-    let d = max_drift(&e.balance) / e.scale;
-    let min = th.iter().cloned().fold(f64::INFINITY, f64::min);
-    row(
-        rows,
-        case,
-        "changes sign; |Δ total_balance| ≤ 1e-4 × scale",
-        min < 0.0 && d <= 1e-4,
-        format!("{}; min θ {:.2}°, drift {d:.2e} × scale", o.status(), min.to_degrees()),
-        o.wall,
-    );
+    // Plain trapezoidal on the thin sheet; halvings capped at 3 to bound the cost of the blow-up.
+    let mut thin_plain = thin.clone();
+    data::remove_key(&mut thin_plain, "integrator.energy_conserving");
+    data::set_key(&mut thin_plain, "integrator.max_step_halvings", toml::Value::Integer(3));
+    let p = ctx.run("through-flat-0.127mm-trapezoidal", &thin_plain)?;
+    contrast(rows, case, "plain trapezoidal rule, same step", drift_report(&p), p.wall);
     Ok(())
 }
 
@@ -361,15 +402,19 @@ fn long_run(ctx: &mut Ctx, rows: &mut Vec<Row>) -> Result<(), String> {
         row(
             rows,
             case,
-            "Newmark avg. acc., 10 s: |Δ total_balance| ≤ 1e-3 × scale",
+            "energy-conserving Newmark avg. acc., 10 s: |Δ total_balance| ≤ 1e-3 × scale",
             d <= 1e-3,
-            format!("{d:.2e} × scale"),
+            format!("{}; {d:.2e} × scale", nm.status()),
             nm.wall,
         );
     } else {
         not_completed(rows, case, &nm);
     }
-    let mut ga = base.clone();
+    let mut plain = base.clone();
+    data::remove_key(&mut plain, "integrator.energy_conserving");
+    let p = ctx.run("long-run-trapezoidal", &plain)?;
+    contrast(rows, case, "plain trapezoidal rule, 10 s", drift_report(&p), p.wall);
+    let mut ga = plain.clone();
     data::set_key(&mut ga, "integrator.kind", "generalized-alpha".into());
     let g = ctx.run("long-run-galpha", &ga)?;
     if g.completed() {
@@ -391,6 +436,7 @@ fn long_run(ctx: &mut Ctx, rows: &mut Vec<Row>) -> Result<(), String> {
     let mut avg = base.clone();
     data::set_key(&mut avg, "integrator.duration", num(1.0));
     let mut diss = avg.clone();
+    data::remove_key(&mut diss, "integrator.energy_conserving");
     data::set_key(&mut diss, "integrator.gamma", num(0.6));
     data::set_key(&mut diss, "integrator.beta", num(0.3025));
     let a = ctx.run("balance-newmark-avg-1s", &avg)?;
@@ -402,7 +448,7 @@ fn long_run(ctx: &mut Ctx, rows: &mut Vec<Row>) -> Result<(), String> {
         row(
             rows,
             case,
-            "γ = 0.6 balance falls > 10 × avg.-acc. drift (1 s)",
+            "γ = 0.6 balance falls > 10 × energy-conserving avg.-acc. drift (1 s)",
             fall > 10.0 * drift.max(1e-4 * ed.scale),
             format!("fall {:.2e} × scale, avg. acc. drift {:.2e} × scale", fall / ed.scale, drift / ea.scale),
             a.wall + d.wall,
@@ -478,10 +524,11 @@ pub fn main() -> Result<bool, String> {
     snap(&mut ctx, &mut rows)?;
     divergence(&mut ctx, &mut rows)?;
     let total = start.elapsed().as_secs_f64();
-    let passed = rows.iter().filter(|r| r.pass).count();
+    let criteria = rows.iter().filter(|r| !r.contrast).count();
+    let passed = rows.iter().filter(|r| !r.contrast && r.pass).count();
     write_doc(&rows, total, &runner::root().join("docs").join("robustness.md"))?;
-    eprintln!("{passed}/{} criteria pass; docs/robustness.md written ({total:.0} s)", rows.len());
-    Ok(passed == rows.len())
+    eprintln!("{passed}/{criteria} criteria pass; docs/robustness.md written ({total:.0} s)");
+    Ok(passed == criteria)
 }
 
 fn write_doc(rows: &[Row], total: f64, path: &Path) -> Result<(), String> {
@@ -506,14 +553,36 @@ fn write_doc(rows: &[Row], total: f64, path: &Path) -> Result<(), String> {
             vec![
                 r.case.replace('|', "\\|"),
                 r.criterion.replace('|', "\\|"),
-                format!("{} — {}", if r.pass { "**PASS**" } else { "**FAIL**" }, r.result.replace('|', "\\|")),
+                format!(
+                    "{} — {}",
+                    if r.contrast {
+                        "*contrast*"
+                    } else if r.pass {
+                        "**PASS**"
+                    } else {
+                        "**FAIL**"
+                    },
+                    r.result.replace('|', "\\|")
+                ),
                 if r.wall > 0.0 { format!("{:.1} s", r.wall) } else { "″".into() },
             ]
         })
         .collect();
     md.table(&["case", "criterion", "result", "wall"], &table);
-    let passed = rows.iter().filter(|r| r.pass).count();
-    md.line(&format!("{passed} of {} criteria pass.", rows.len()));
+    let criteria = rows.iter().filter(|r| !r.contrast).count();
+    let passed = rows.iter().filter(|r| !r.contrast && r.pass).count();
+    md.line(&format!("{passed} of {criteria} criteria pass. *Contrast* rows are not criteria: they show the plain"));
+    md.line("trapezoidal rule on the same scene and step as the energy-conserving form beside it.");
+    md.blank();
+    md.h2("Energy-conserving Newmark");
+    md.line("The plain trapezoidal rule (Newmark β = ¼, γ = ½) conserves energy only for linear systems. On");
+    md.line("these nonlinear sheets its per-step defect, V(q_n) − V(q_{n+1}) − ½(Q_n + Q_{n+1})·Δq = O(h³), drifts —");
+    md.line("and on thin sheets, whose membrane modes have ωh ≫ 1, it pumps energy into them until Newton fails");
+    md.line("(the contrast rows). The criteria above use the energy-conserving mean-value form");
+    md.line("(`integrator.energy_conserving = true`; `Newmark::energy_conserving`, docs/solver.md): the same");
+    md.line("kinematics, with Gonzalez's discrete-gradient term added to the mean force so that it does exactly");
+    md.line("the work −ΔV over each step; the balance then holds to the Newton tolerance. `energy.csv` is");
+    md.line("computed from the elements, springs and masses, so it measures this and does not assume it.");
     md.blank();
     md.h2("Cases not run here");
     md.line("* **8 — bad input never panics**: property-based fuzzing of the scene reader in");

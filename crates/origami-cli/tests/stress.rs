@@ -159,10 +159,9 @@ vtk = false
 
 const SOFT_CREASE: &str = r#"stiffness_per_length = "0.0188 N/rad""#;
 
-/// Case 1 — through flat: a 20° fold, undamped, Newmark average acceleration; the payload swings
-/// the lower facet through flat into the mountain side and back. FAST: a 1 mm sheet under 10 g
-/// (quarter period ≈ 20 ms) at 0.2 ms. (The 0.127 mm sheet blows up under undamped Newmark at
-/// 1 ms and at 0.2 ms; see docs/robustness.md.)
+/// Case 1 — through flat: a 20° fold, undamped, Newmark average acceleration in its
+/// energy-conserving form; the payload swings the lower facet through flat into the mountain side
+/// and back. FAST: a 1 mm sheet under 10 g (quarter period ≈ 20 ms) at 0.2 ms.
 #[test]
 fn through_flat_newmark_undamped() {
     let dir = temp_dir("through_flat");
@@ -176,7 +175,7 @@ fn through_flat_newmark_undamped() {
         gravity: true,
         world: "[world]\ngravity = [0, 0, -98.1]",
         loads: "",
-        integrator: r#"kind = "newmark""#,
+        integrator: "kind = \"newmark\"\nenergy_conserving = true",
         step: "0.2 ms",
         duration: "80 ms",
     };
@@ -195,13 +194,49 @@ fn through_flat_newmark_undamped() {
     let bound = 2.0 * rate * dt;
     let jump = th.windows(2).map(|w| (w[1] - w[0]).abs()).fold(0.0, f64::max);
     assert!(jump <= bound, "largest jump {jump} rad per row > bound {bound}");
-    // Energy balance. Average acceleration is not exactly conservative for this nonlinear model:
-    // the drift is O(Δt²) (7.4e-4 of the scale at 0.2 ms, 6.0e-3 at 1 ms). The fast variant checks
-    // 1e-3 × scale at its 0.2 ms step; `cargo xtask stress` checks 1e-4 × scale at 0.05 ms.
+    // Energy balance, undamped: 1e-4 of the scale (the issue's criterion). The conserving form
+    // holds it to the Newton tolerance (measured ≈ 1e-12); the plain trapezoidal rule drifts by
+    // 7.4e-4 of the scale on this run (O(Δt²): 6.0e-3 at 1 ms).
     let e = energy(&out);
     let drift = max_drift(&e.total_balance);
     eprintln!("through flat: jump {jump:.4} rad (bound {bound:.4}), balance drift {:.2e} of scale", drift / e.scale);
-    assert!(drift <= 1e-3 * e.scale, "balance drift {drift:e} J vs scale {:e} J", e.scale);
+    assert!(drift <= 1e-4 * e.scale, "balance drift {drift:e} J vs scale {:e} J", e.scale);
+}
+
+/// Case 1 on the paper's 0.127 mm sheet (t/w = 6.35e-3): the plain trapezoidal rule pumps energy
+/// into the stiff membrane modes (3.3e-2 of the scale within 8 ms here; it blows up later, see
+/// docs/robustness.md), the energy-conserving form keeps the balance to the Newton tolerance
+/// through flat and back. FAST: 10 g, 0.1 ms, 8 ms (through flat at ≈ 4.4 ms and back by 8 ms).
+#[test]
+fn through_flat_paper_sheet_conserving_vs_trapezoidal() {
+    let dir = temp_dir("through_flat_thin");
+    let fold = |integrator| Fold {
+        thickness: "0.127 mm",
+        length: "20 mm",
+        elements: "[2, 2]",
+        fold_angle: "20 deg",
+        crease: SOFT_CREASE,
+        payload: "5.43 g",
+        gravity: true,
+        world: "[world]\ngravity = [0, 0, -98.1]",
+        loads: "",
+        integrator,
+        step: "0.1 ms",
+        duration: "8 ms",
+    };
+    let out = run_ok(&dir, "conserving", &fold("kind = \"newmark\"\nenergy_conserving = true").scene());
+    let th = Csv::read(&out.join("probes.csv")).col("crease.fold_angle");
+    let first_neg = th.iter().position(|&a| a < 0.0).expect("passes through flat");
+    assert!(th[first_neg..].iter().any(|&a| a > 0.0), "…and comes back");
+    let e = energy(&out);
+    let kept = max_drift(&e.total_balance) / e.scale;
+    let plain = energy(&run_ok(&dir, "trapezoidal", &fold("kind = \"newmark\"").scene()));
+    let lost = max_drift(&plain.total_balance) / plain.scale;
+    eprintln!("0.127 mm sheet: conserving drift {kept:.2e}, trapezoidal drift {lost:.2e} of scale");
+    assert!(kept <= 1e-4, "energy-conserving balance drift {kept:e} of scale");
+    // The contrast that makes the test mean something: were the conserving form to fall back to
+    // the trapezoidal rule, the first assertion would fail.
+    assert!(lost > 1e-3, "trapezoidal drift {lost:e}: the case no longer separates the schemes");
 }
 
 /// Case 2 — nearly closed: an actuator folds a 10° crease to 175° (facets nearly touching).
@@ -390,15 +425,16 @@ vtk = false
 }
 
 /// Case 5 — long run of the undamped soft pendulum; and case 9 — the balance catches an
-/// integrator's numerical dissipation (Newmark γ = 0.6). FAST: Newmark over 0.2 s at 1 ms (its
-/// balance drift grows past 1e-3 × scale after ≈ 0.25 s: 0.10 of the scale at 1 s — reported by
-/// `cargo xtask stress`), generalized-α over 1 s at 5 ms.
+/// integrator's numerical dissipation (Newmark γ = 0.6). FAST: energy-conserving Newmark over
+/// 0.5 s at 1 ms (the plain trapezoidal rule drifts past 1e-3 × scale after ≈ 0.25 s here — 0.06
+/// of the scale at 1 s, see `cargo xtask stress`), generalized-α over 1 s at 5 ms.
 #[test]
 fn long_run_and_integrator_independent_balance() {
     let dir = temp_dir("long_run");
-    let nm = energy(&run_ok(&dir, "newmark", &pendulum(r#"kind = "newmark""#, "1 ms", "0.2 s")));
+    let conserving = "kind = \"newmark\"\nenergy_conserving = true";
+    let nm = energy(&run_ok(&dir, "newmark", &pendulum(conserving, "1 ms", "0.5 s")));
     let drift = max_drift(&nm.total_balance);
-    eprintln!("newmark: balance drift {drift:e} J, scale {:e} J", nm.scale);
+    eprintln!("energy-conserving newmark: balance drift {drift:e} J, scale {:e} J", nm.scale);
     assert!(drift <= 1e-3 * nm.scale, "Newmark balance drift {drift:e} vs scale {:e}", nm.scale);
 
     let ga = energy(&run_ok(&dir, "galpha", &pendulum(r#"kind = "generalized-alpha""#, "5 ms", "1 s")));
@@ -407,13 +443,13 @@ fn long_run_and_integrator_independent_balance() {
     assert!(growth <= 1e-3 * ga.scale, "generalized-α energy grew by {growth:e}");
 
     // Case 9: γ = 0.6, β = (γ + ½)²/4 dissipates numerically; no damper is on, so the balance,
-    // computed from the elements and springs alone, must fall — by far more than the tolerance
-    // the average-acceleration run keeps.
+    // computed from the elements and springs alone, must fall — by far more than the drift the
+    // energy-conserving run keeps (and than a 1e-4 × scale floor).
     let diss =
         energy(&run_ok(&dir, "gamma06", &pendulum("kind = \"newmark\"\ngamma = 0.6\nbeta = 0.3025", "5 ms", "1 s")));
     let fall = diss.total_balance[0] - diss.total_balance.last().unwrap();
     eprintln!("newmark gamma 0.6: balance fell by {fall:e} J");
-    assert!(fall > 10.0 * drift.max(1e-4 * diss.scale), "γ = 0.6 balance fell {fall:e}, average acc. {drift:e}");
+    assert!(fall > 10.0 * drift.max(1e-4 * diss.scale), "γ = 0.6 balance fell {fall:e}, conserving {drift:e}");
     assert!(diss.total_balance.windows(2).all(|w| w[1] <= w[0] + 1e-4 * diss.scale), "monotone decrease");
 }
 
