@@ -141,6 +141,62 @@ struct Column {
     probe: usize,
 }
 
+/// Watches the energy over the run (summary.json `energy_balance`): the largest growth of the
+/// mechanical energy (kinetic + elastic + crease + gravity) beyond its initial value plus the
+/// external work — which passive dampers can only lower, so growth means the integration created
+/// energy — and the largest drift of `total_balance`, both relative to the energy scale (the
+/// largest magnitude any term of the balance reaches).
+#[derive(Default)]
+struct BalanceMonitor {
+    initial: Option<(f64, f64)>,
+    max_growth: f64,
+    max_growth_time: f64,
+    max_drift: f64,
+    scale: f64,
+}
+
+/// Growth beyond this fraction of the energy scale is reported as a warning.
+const ENERGY_GROWTH_WARNING: f64 = 1e-2;
+
+impl BalanceMonitor {
+    /// `mechanical` = kinetic + elastic + crease + gravity; `work` = external work so far.
+    fn add(&mut self, t: f64, mechanical: f64, work: f64, total: f64, terms: [f64; 6]) {
+        let (m0, b0) = *self.initial.get_or_insert((mechanical, total));
+        for x in terms {
+            if x.is_finite() {
+                self.scale = self.scale.max(x.abs());
+            }
+        }
+        let growth = mechanical - m0 - work;
+        if growth.is_finite() && growth > self.max_growth {
+            self.max_growth = growth;
+            self.max_growth_time = t;
+        }
+        if (total - b0).is_finite() {
+            self.max_drift = self.max_drift.max((total - b0).abs());
+        }
+    }
+    fn relative(&self, x: f64) -> f64 {
+        if self.scale > 0.0 {
+            x / self.scale
+        } else {
+            0.0
+        }
+    }
+    /// A warning when energy was created beyond [`ENERGY_GROWTH_WARNING`] of the scale.
+    fn warning(&self) -> Option<String> {
+        let g = self.relative(self.max_growth);
+        (g > ENERGY_GROWTH_WARNING).then(|| {
+            format!(
+                "the mechanical energy grew beyond its initial value plus the external work by {g:.2e} of the \
+                 energy scale ({:.3e} J, largest at t = {:.6} s): the integration created energy. Try a smaller \
+                 time_step, a smaller rho_inf, or newmark with energy_conserving = true (docs/robustness.md)",
+                self.max_growth, self.max_growth_time
+            )
+        })
+    }
+}
+
 struct Recorder<'a> {
     system: &'a System,
     probes: &'a [ResolvedProbe],
@@ -158,6 +214,8 @@ struct Recorder<'a> {
     last: Option<(f64, f64, f64)>,
     dissipated: f64,
     work: f64,
+    /// Energy-balance monitor (summary.json `energy_balance`).
+    balance: BalanceMonitor,
     // frames
     dir: PathBuf,
     vtk: bool,
@@ -258,6 +316,7 @@ impl<'a> Recorder<'a> {
             last: None,
             dissipated: 0.0,
             work: 0.0,
+            balance: BalanceMonitor::default(),
             dir: dir.to_path_buf(),
             vtk,
             frame_interval: if static_run { None } else { built.settings.output.frame_interval },
@@ -312,6 +371,21 @@ impl<'a> Recorder<'a> {
         self.probes_csv.row(&self.row)?;
         let total = e.kinetic + e.membrane + e.bending + e.connector_potential + e.gravity_potential + self.dissipated
             - self.work;
+        let mechanical = e.kinetic + e.membrane + e.bending + e.connector_potential + e.gravity_potential;
+        self.balance.add(
+            t,
+            mechanical,
+            self.work,
+            total,
+            [
+                e.kinetic,
+                e.membrane + e.bending,
+                e.connector_potential,
+                e.gravity_potential,
+                self.dissipated,
+                self.work,
+            ],
+        );
         self.energy_csv.row(&[
             t,
             e.kinetic,
@@ -769,6 +843,13 @@ pub fn run(args: &RunArgs) -> std::result::Result<String, CliError> {
         "condition_estimate": condition,
         "condition_estimate_error": condition_error,
         "condition_matrix": condition_matrix,
+        "energy_balance": {
+            "scale_J": rec.balance.scale,
+            "max_growth": rec.balance.relative(rec.balance.max_growth),
+            "max_growth_time": rec.balance.max_growth_time,
+            "max_drift": rec.balance.relative(rec.balance.max_drift),
+            "warning": if static_run { None } else { rec.balance.warning() },
+        },
         "probe_rows": rec.probes_csv.rows(),
         "energy_rows": rec.energy_csv.rows(),
         "frames": rec.frames.len(),
@@ -781,6 +862,9 @@ pub fn run(args: &RunArgs) -> std::result::Result<String, CliError> {
     let text = serde_json::to_string_pretty(&summary).unwrap_or_else(|_| "{}".to_string());
     let summary_written = output::write_atomic(&dir.join("summary.json"), format!("{text}\n").as_bytes());
 
+    if let Some(w) = rec.balance.warning().filter(|_| !static_run) {
+        eprintln!("warning: {w}");
+    }
     let unit = if static_run { "load factor" } else { "s simulated" };
     let what = if static_run { "load levels" } else { "steps" };
     let line = format!(

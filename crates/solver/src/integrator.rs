@@ -16,6 +16,11 @@
 //! * **Newmark** ([`Newmark`]): `a = q̈` and the balance `M a_{n+1} = Q(q_{n+1}, q̇_{n+1}, t_{n+1})`.
 //!   Average acceleration (trapezoidal rule) β = ¼, γ = ½ is the default: second order, no
 //!   dissipation. γ > ½ dissipates but is first order.
+//! * **Energy-conserving Newmark** ([`Newmark::energy_conserving`]): β = ¼, γ = ½ with the balance
+//!   in mean-value form `M (a_n + a_{n+1})/2 = ½ (Q_n + Q_{n+1}) + μ M Δq`, μ the discrete-gradient
+//!   multiplier that makes the conservative force do exactly the work `−ΔV` of the step (uses
+//!   [`SecondOrderSystem::potential`]). In the formulas below it is `(c₁, c₂, c₃) = (½, ½, 0)` with
+//!   `α_e = ½` as the Jacobian factor only: `Q_{n+1}` is evaluated at the physical state.
 //! * **Generalized-α, Arnold–Brüls form** ([`GeneralizedAlpha`] with
 //!   [`GeneralizedAlphaForm::ArnoldBruls`], the default): the physical acceleration `q̈` satisfies
 //!   the equation of motion exactly at the physical state,

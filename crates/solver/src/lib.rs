@@ -17,7 +17,8 @@
 //!   factorizations many times, in-place solves into preallocated scratch, the iteration matrix
 //!   `S = m·M + d·C + k·K` on the shared pattern, and a 1-norm condition estimate.
 //! * [`integrator`] — the [`Integrator`](integrator::Integrator) trait, the Newmark family
-//!   ([`Newmark`](integrator::Newmark), design note §7.2) and generalized-α
+//!   ([`Newmark`](integrator::Newmark), design note §7.2, with an energy-conserving mean-value
+//!   form for nonlinear undamped energy checks) and generalized-α
 //!   ([`GeneralizedAlpha`](integrator::GeneralizedAlpha); Chung & Hulbert 1993 — balance at
 //!   shifted times, second-order condition γ = ½ − α_m + α_f (their Eq. (17)), parameters from ρ∞
 //!   (their Eq. (25)); Arnold & Brüls 2007; design note §7.3), consistent start (§7.5), full and
