@@ -460,7 +460,7 @@ fn long_run(ctx: &mut Ctx, rows: &mut Vec<Row>) -> Result<(), String> {
 }
 
 fn snap(ctx: &mut Ctx, rows: &mut Vec<Row>) -> Result<(), String> {
-    let case = "6 snap-through";
+    let case = "6 snap-through (fold pushed through flat)";
     let o = ctx.run("snap-through", &scene("snap-through.toml")?)?;
     if !o.completed() {
         not_completed(rows, case, &o);
@@ -477,6 +477,97 @@ fn snap(ctx: &mut Ctx, rows: &mut Vec<Row>) -> Result<(), String> {
         format!("{}; θ 30° → {:.2}°", o.status(), last.to_degrees()),
         o.wall,
     );
+    Ok(())
+}
+
+/// Mirror image of the crease line across the plane of the two pinned edges of the bistable fold
+/// (x of the crease, m): top edge at (0, 0), crease at (0, −L), bottom edge at
+/// (L sin θ0, −L − L cos θ0) in the (x, z) plane of the scene.
+fn bistable_mirror_x(length: f64, fold_angle: f64) -> f64 {
+    let (top, crease) = ([0.0, 0.0], [0.0, -length]);
+    let bottom = [length * fold_angle.sin(), -length - length * fold_angle.cos()];
+    let d = [bottom[0] - top[0], bottom[1] - top[1]];
+    let n = (d[0] * d[0] + d[1] * d[1]).sqrt();
+    let u = [d[0] / n, d[1] / n];
+    let s = (crease[0] - top[0]) * u[0] + (crease[1] - top[1]) * u[1];
+    let foot = [top[0] + s * u[0], top[1] + s * u[1]];
+    2.0 * foot[0] - crease[0]
+}
+
+fn bistable_snap(ctx: &mut Ctx, rows: &mut Vec<Row>) -> Result<(), String> {
+    let case = "6 bistable snap (pinned fold)";
+    let base = scene("bistable-snap.toml")?;
+    let mirror = bistable_mirror_x(0.020, 20f64.to_radians());
+    let finals = |o: &Out| -> Result<(f64, f64, f64), String> {
+        let th = o.col("probes.csv", "crease.fold_angle")?;
+        let x = o.col("probes.csv", "apex.x")?;
+        let min = th.iter().cloned().fold(f64::INFINITY, f64::min);
+        Ok((*th.last().unwrap_or(&f64::NAN), *x.last().unwrap_or(&f64::NAN), min))
+    };
+    let growth = |o: &Out| o.summary["energy_balance"]["max_growth"].as_f64().unwrap_or(f64::NAN);
+    let o = ctx.run("bistable-snap-20N", &base)?;
+    if o.completed() {
+        let (th, x, _) = finals(&o)?;
+        let rej = o.summary["rejected_steps"].as_u64();
+        let g = growth(&o);
+        row(
+            rows,
+            case,
+            "20 N (above the limit load): completes, rejected steps reported, ends on the mirror side, no energy created",
+            rej.is_some() && th < -15f64.to_radians() && (x - mirror).abs() <= 0.1 * mirror && g <= 1e-2,
+            format!(
+                "{}; final θ {:.2}°, crease x {:.3} mm (mirror {:.3} mm); energy growth {g:.1e} × scale",
+                o.status(),
+                th.to_degrees(),
+                x * 1e3,
+                mirror * 1e3
+            ),
+            o.wall,
+        );
+    } else {
+        not_completed(rows, case, &o);
+    }
+    let mut below = base.clone();
+    let mut load = toml::Table::new();
+    load.insert("kind".into(), "force".into());
+    load.insert("nodes".into(), "crease".into());
+    load.insert("force".into(), toml::Value::Array(vec!["10 N".into(), num(0.0), num(0.0)]));
+    below.insert("loads".into(), toml::Value::Array(vec![toml::Value::Table(load)]));
+    let o = ctx.run("bistable-snap-10N", &below)?;
+    if o.completed() {
+        let (_, x, min) = finals(&o)?;
+        row(
+            rows,
+            case,
+            "10 N (below the limit load): stays on its side (θ > 15° throughout)",
+            min > 15f64.to_radians() && growth(&o) <= 1e-2,
+            format!("{}; min θ {:.2}°, final crease x {:.3} mm", o.status(), min.to_degrees(), x * 1e3),
+            o.wall,
+        );
+    } else {
+        not_completed(rows, case, &o);
+    }
+    for rho in [0.8, 0.5] {
+        let mut ga = below.clone();
+        data::remove_key(&mut ga, "integrator.energy_conserving");
+        data::set_key(&mut ga, "integrator.kind", "generalized-alpha".into());
+        data::set_key(&mut ga, "integrator.rho_inf", num(rho));
+        let o = ctx.run(&format!("bistable-snap-10N-galpha-{rho}"), &ga)?;
+        let detail = if o.completed() {
+            let (_, _, min) = finals(&o)?;
+            let warned = o.summary["energy_balance"]["warning"].is_string();
+            format!(
+                "{}; min θ {:.2}° ({}); energy growth {:.2e} × scale, summary warning: {warned}",
+                o.status(),
+                min.to_degrees(),
+                if min < 0.0 { "snapped spuriously" } else { "stayed" },
+                growth(&o)
+            )
+        } else {
+            drift_report(&o)
+        };
+        contrast(rows, case, &format!("10 N with generalized-α ρ∞ = {rho}, same step"), detail, o.wall);
+    }
     Ok(())
 }
 
@@ -522,6 +613,7 @@ pub fn main() -> Result<bool, String> {
     large_steps(&mut ctx, &mut rows, "large-steps-miura.toml", "large-steps-miura", "4 large steps (Miura-ori)")?;
     long_run(&mut ctx, &mut rows)?;
     snap(&mut ctx, &mut rows)?;
+    bistable_snap(&mut ctx, &mut rows)?;
     divergence(&mut ctx, &mut rows)?;
     let total = start.elapsed().as_secs_f64();
     let criteria = rows.iter().filter(|r| !r.contrast).count();

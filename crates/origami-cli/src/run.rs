@@ -377,14 +377,7 @@ impl<'a> Recorder<'a> {
             mechanical,
             self.work,
             total,
-            [
-                e.kinetic,
-                e.membrane + e.bending,
-                e.connector_potential,
-                e.gravity_potential,
-                self.dissipated,
-                self.work,
-            ],
+            [e.kinetic, e.membrane + e.bending, e.connector_potential, e.gravity_potential, self.dissipated, self.work],
         );
         self.energy_csv.row(&[
             t,

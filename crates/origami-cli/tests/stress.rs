@@ -489,6 +489,62 @@ damping_per_node = "1e-2 N*mm*s/rad""#,
     assert!(last < -10f64.to_radians(), "ends in the opposite fold: {} deg", last.to_degrees());
 }
 
+/// Case 6 — a real bistable snap: `validation/stress/bistable-snap.toml` (a 20° fold with both
+/// outer edges pinned — a von Mises arch whose crease line has a second stable position, the mirror
+/// image across the plane of the edges, at fold angle ≈ −20°), shortened to 5 ms. 20 N on the crease
+/// is above the limit load: it snaps through (at ≈ 1.5 ms, with step halvings) and is on the mirror
+/// side by 5 ms (measured θ −17.7°, crease x 6.73 mm vs mirror 6.84 mm); 10 N is below and stays.
+/// Generalized-α at this step creates energy here (it then snaps spuriously at 10 N over 50 ms,
+/// see `cargo xtask stress`), which summary.json's energy monitor must report.
+#[test]
+fn bistable_fold_snaps_through_above_the_limit_load_only() {
+    let dir = temp_dir("bistable");
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../validation/stress/bistable-snap.toml");
+    let base = std::fs::read_to_string(path).unwrap().replace("duration = \"20 ms\"", "duration = \"5 ms\"");
+    assert!(base.contains("\"20 N\"") && base.contains("duration = \"5 ms\""), "scene changed: update this test");
+    // Mirror of the crease (0, −L) across the line from the top edge (0, 0) to the bottom edge.
+    let (l, a) = (0.020f64, 20f64.to_radians());
+    let (bx, bz) = (l * a.sin(), -l - l * a.cos());
+    let n = (bx * bx + bz * bz).sqrt();
+    let along = -l * bz / n;
+    let mirror = 2.0 * along * bx / n;
+
+    let out = run_ok(&dir, "above", &base);
+    let p = Csv::read(&out.join("probes.csv"));
+    let (th, x) = (p.col("crease.fold_angle"), p.col("apex.x"));
+    let s = summary(&out);
+    let (last, xl) = (*th.last().unwrap(), *x.last().unwrap());
+    eprintln!(
+        "bistable 20 N: θ {:.2}°, x {:.3} mm (mirror {:.3}), rejected {}",
+        last.to_degrees(),
+        xl * 1e3,
+        mirror * 1e3,
+        s["rejected_steps"]
+    );
+    assert!(last < -15f64.to_radians(), "ends on the mirror side: {} deg", last.to_degrees());
+    assert!((xl - mirror).abs() <= 0.1 * mirror, "crease x {xl} vs mirror {mirror}");
+    assert!(s["rejected_steps"].as_u64().is_some_and(|r| r > 0), "the snap needs (and reports) retried steps");
+    assert!(s["energy_balance"]["max_growth"].as_f64().unwrap() <= 1e-2, "{}", s["energy_balance"]);
+    assert!(s["energy_balance"]["warning"].is_null());
+
+    let below = base.replace("\"20 N\"", "\"10 N\"");
+    let out = run_ok(&dir, "below", &below);
+    let th = Csv::read(&out.join("probes.csv")).col("crease.fold_angle");
+    let min = th.iter().cloned().fold(f64::INFINITY, f64::min);
+    assert!(min > 15f64.to_radians(), "10 N is below the limit load: min θ {} deg", min.to_degrees());
+
+    // Generalized-α on the same scene: energy is created, and the summary says so (stderr too).
+    let ga = below.replace("kind = \"newmark\"\nenergy_conserving = true", "kind = \"generalized-alpha\"");
+    assert_ne!(ga, below);
+    let (o, out) = run_scene(&dir, "galpha", &ga);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s = summary(&out);
+    let growth = s["energy_balance"]["max_growth"].as_f64().unwrap();
+    eprintln!("bistable 10 N, generalized-α: energy growth {growth:.2e} of scale");
+    assert!(growth > 1e-2 && s["energy_balance"]["warning"].is_string(), "{}", s["energy_balance"]);
+    assert!(stderr(&o).contains("created energy"), "{}", stderr(&o));
+}
+
 /// Case 7 (Miura variant of cli.rs's diverging run): an absurd step, no halvings → exit 1 with
 /// time, residual and worst DOF; probes.csv intact up to the last good step.
 #[test]
