@@ -121,9 +121,13 @@ fn check(args: &[String]) -> Result<String, CliError> {
             "integrator: generalized-alpha (rho_inf {rho_inf}), step {} s, duration {} s\n",
             i.time_step, i.duration
         ),
-        origami_scene::IntegratorKind::Newmark { beta, gamma, energy_conserving } => format!(
+        origami_scene::IntegratorKind::Newmark { beta, gamma, energy_conserving, energy_dissipation } => format!(
             "integrator: newmark (beta {beta}, gamma {gamma}{}), step {} s, duration {} s\n",
-            if energy_conserving { ", energy-conserving mean-value form" } else { "" },
+            match (energy_conserving, energy_dissipation > 0.0) {
+                (true, false) => ", energy-conserving mean-value form".to_string(),
+                (true, true) => format!(", energy-decaying mean-value form, dissipation {energy_dissipation}"),
+                _ => String::new(),
+            },
             i.time_step,
             i.duration
         ),

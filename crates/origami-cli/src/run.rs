@@ -190,7 +190,8 @@ impl BalanceMonitor {
             format!(
                 "the mechanical energy grew beyond its initial value plus the external work by {g:.2e} of the \
                  energy scale ({:.3e} J, largest at t = {:.6} s): the integration created energy. Try a smaller \
-                 time_step, a smaller rho_inf, or newmark with energy_conserving = true (docs/robustness.md)",
+                 time_step, a smaller rho_inf, or newmark with energy_conserving = true (and energy_dissipation \
+                 = 0.05 to damp the fast modes; docs/robustness.md)",
                 self.max_growth, self.max_growth_time
             )
         })
@@ -578,9 +579,13 @@ fn integrator_json(kind: &IntegratorKind, s: &origami_scene::IntegratorSettings)
     };
     let mut v = match *kind {
         IntegratorKind::GeneralizedAlpha { rho_inf } => json!({"kind": "generalized-alpha", "rho_inf": rho_inf}),
-        IntegratorKind::Newmark { beta, gamma, energy_conserving } => {
-            json!({"kind": "newmark", "beta": beta, "gamma": gamma, "energy_conserving": energy_conserving})
-        }
+        IntegratorKind::Newmark { beta, gamma, energy_conserving, energy_dissipation } => json!({
+            "kind": "newmark",
+            "beta": beta,
+            "gamma": gamma,
+            "energy_conserving": energy_conserving,
+            "energy_dissipation": energy_dissipation,
+        }),
         IntegratorKind::Static { load_steps } => json!({"kind": "static", "load_steps": load_steps}),
     };
     if let Value::Object(m) = &mut v {
@@ -733,10 +738,11 @@ pub fn run(args: &RunArgs) -> std::result::Result<String, CliError> {
                         GeneralizedAlpha::new(&sys, rho_inf, GeneralizedAlphaForm::ArnoldBruls, newton)
                             .map(|i| Box::new(i) as Box<dyn Integrator>)
                     }
-                    IntegratorKind::Newmark { energy_conserving: true, .. } => {
-                        Newmark::energy_conserving(&sys, newton).map(|i| Box::new(i) as Box<dyn Integrator>)
+                    IntegratorKind::Newmark { energy_conserving: true, energy_dissipation, .. } => {
+                        Newmark::energy_decaying(&sys, energy_dissipation, newton)
+                            .map(|i| Box::new(i) as Box<dyn Integrator>)
                     }
-                    IntegratorKind::Newmark { beta, gamma, energy_conserving: false } => {
+                    IntegratorKind::Newmark { beta, gamma, energy_conserving: false, .. } => {
                         Newmark::new(&sys, beta, gamma, newton).map(|i| Box::new(i) as Box<dyn Integrator>)
                     }
                     IntegratorKind::Static { .. } => unreachable_static(),

@@ -163,6 +163,7 @@ pub(crate) struct RawIntegrator {
     pub max_step_halvings: V,
     pub adaptive: V,
     pub energy_conserving: V,
+    pub energy_dissipation: V,
 }
 
 #[derive(Deserialize, Debug)]

@@ -306,6 +306,9 @@ pub enum IntegratorKind {
         /// The energy-conserving mean-value form of average acceleration (β = ¼, γ = ½ only;
         /// `solver::integrator::Newmark::energy_conserving`).
         energy_conserving: bool,
+        /// α of the mean-value form (`Newmark::energy_decaying`): 0 conserves, > 0 removes
+        /// α‖Δq̇‖²_M per step. Only with `energy_conserving`.
+        energy_dissipation: f64,
     },
     /// Static Newton with load stepping.
     Static {
@@ -1077,7 +1080,7 @@ fn integrator(cx: &Cx, raw: &Spanned<RawIntegrator>) -> Result<IntegratorSetting
         cx.req("integrator.kind", &r.kind, line, "generalized-alpha | newmark | static")?,
         &["generalized-alpha", "newmark", "static"],
     )?;
-    let keys: [(&str, &V); 13] = [
+    let keys: [(&str, &V); 14] = [
         ("kind", &r.kind),
         ("rho_inf", &r.rho_inf),
         ("beta", &r.beta),
@@ -1091,6 +1094,7 @@ fn integrator(cx: &Cx, raw: &Spanned<RawIntegrator>) -> Result<IntegratorSetting
         ("max_step_halvings", &r.max_step_halvings),
         ("adaptive", &r.adaptive),
         ("energy_conserving", &r.energy_conserving),
+        ("energy_dissipation", &r.energy_dissipation),
     ];
     let common = ["kind", "newton", "tolerance", "max_iterations", "max_step_halvings"];
     let with = |extra: &[&'static str]| -> Vec<&str> { common.iter().chain(extra).copied().collect() };
@@ -1132,7 +1136,15 @@ fn integrator(cx: &Cx, raw: &Spanned<RawIntegrator>) -> Result<IntegratorSetting
                 "integrator",
                 kind,
                 &keys,
-                &with(&["beta", "gamma", "time_step", "duration", "adaptive", "energy_conserving"]),
+                &with(&[
+                    "beta",
+                    "gamma",
+                    "time_step",
+                    "duration",
+                    "adaptive",
+                    "energy_conserving",
+                    "energy_dissipation",
+                ]),
             )?;
             let beta = match &r.beta {
                 None => 0.25,
@@ -1162,8 +1174,25 @@ fn integrator(cx: &Cx, raw: &Spanned<RawIntegrator>) -> Result<IntegratorSetting
                     ),
                 ));
             }
+            let energy_dissipation = match &r.energy_dissipation {
+                None => 0.0,
+                Some(v) if !energy_conserving => {
+                    return Err(cx.invalid(
+                        "integrator.energy_dissipation",
+                        cx.line(v),
+                        "needs energy_conserving = true (it is the decay of the energy-conserving form)",
+                    ))
+                }
+                Some(v) => cx.checked(
+                    "integrator.energy_dissipation",
+                    v,
+                    Dimension::NONE,
+                    |x| (0.0..=0.5).contains(&x),
+                    "must lie in [0, 0.5]",
+                )?,
+            };
             let (dt, d, a) = dynamic(cx)?;
-            (IntegratorKind::Newmark { beta, gamma, energy_conserving }, dt, d, a)
+            (IntegratorKind::Newmark { beta, gamma, energy_conserving, energy_dissipation }, dt, d, a)
         }
         _ => {
             cx.only("integrator", kind, &keys, &with(&["load_steps"]))?;

@@ -156,8 +156,31 @@ fn energy_conserving_newmark_is_read() {
     let built = build(&parse(&src).unwrap()).unwrap();
     assert_eq!(
         built.settings.integrator.kind,
-        origami_scene::IntegratorKind::Newmark { beta: 0.25, gamma: 0.5, energy_conserving: true }
+        origami_scene::IntegratorKind::Newmark {
+            beta: 0.25,
+            gamma: 0.5,
+            energy_conserving: true,
+            energy_dissipation: 0.0
+        }
     );
+    let (src, _) = broken(
+        "kind = \"generalized-alpha\"\nrho_inf = 0.8",
+        "kind = \"newmark\"\nenergy_conserving = true\nenergy_dissipation = 0.1",
+    );
+    let built = build(&parse(&src).unwrap()).unwrap();
+    assert!(matches!(
+        built.settings.integrator.kind,
+        origami_scene::IntegratorKind::Newmark { energy_dissipation, .. } if energy_dissipation == 0.1
+    ));
+    // Out of range, and without the conserving form it belongs to.
+    let (src, line) = broken(
+        "kind = \"generalized-alpha\"\nrho_inf = 0.8",
+        "kind = \"newmark\"\nenergy_conserving = true\nenergy_dissipation = 0.7",
+    );
+    expect_error(&src, "integrator.energy_dissipation", line + 2);
+    let (src, line) =
+        broken("kind = \"generalized-alpha\"\nrho_inf = 0.8", "kind = \"newmark\"\nenergy_dissipation = 0.1");
+    expect_error(&src, "integrator.energy_dissipation", line + 1);
 }
 
 #[test]

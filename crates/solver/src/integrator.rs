@@ -16,11 +16,14 @@
 //! * **Newmark** ([`Newmark`]): `a = q̈` and the balance `M a_{n+1} = Q(q_{n+1}, q̇_{n+1}, t_{n+1})`.
 //!   Average acceleration (trapezoidal rule) β = ¼, γ = ½ is the default: second order, no
 //!   dissipation. γ > ½ dissipates but is first order.
-//! * **Energy-conserving Newmark** ([`Newmark::energy_conserving`]): β = ¼, γ = ½ with the balance
-//!   in mean-value form `M (a_n + a_{n+1})/2 = ½ (Q_n + Q_{n+1}) + μ M Δq`, μ the discrete-gradient
-//!   multiplier that makes the conservative force do exactly the work `−ΔV` of the step (uses
-//!   [`SecondOrderSystem::potential`]). In the formulas below it is `(c₁, c₂, c₃) = (½, ½, 0)` with
-//!   `α_e = ½` as the Jacobian factor only: `Q_{n+1}` is evaluated at the physical state.
+//! * **Energy-conserving and energy-decaying mean-value schemes** ([`Newmark::energy_conserving`],
+//!   [`Newmark::energy_decaying`]): `Δq = h [(½ − α) q̇_n + (½ + α) q̇_{n+1}]` (α = 0: the Newmark
+//!   average-acceleration kinematics) and the balance in mean-value form
+//!   `M (q̇_{n+1} − q̇_n)/h = ½ (Q_n + Q_{n+1}) + μ M Δq`, μ the discrete-gradient multiplier that
+//!   makes the conservative force do exactly the work `−ΔV` of the step (uses
+//!   [`SecondOrderSystem::potential`]); `a` is the step's mean acceleration. These do not follow the
+//!   Newmark relations below: their iteration matrix is `S = 2M/(h²(½+α)) + C/(h(½+α)) + K − 2μM`
+//!   with the Jacobian factor `½`, plus a rank-one term (see [`Newmark::energy_conserving`]).
 //! * **Generalized-α, Arnold–Brüls form** ([`GeneralizedAlpha`] with
 //!   [`GeneralizedAlphaForm::ArnoldBruls`], the default): the physical acceleration `q̈` satisfies
 //!   the equation of motion exactly at the physical state,
@@ -446,10 +449,13 @@ struct Scheme {
     alpha_e: f64,
     /// Whether q̈ is distinct from a (Arnold–Brüls).
     separate_acc: bool,
-    /// Energy-conserving mean-value form (Newmark β = ¼, γ = ½ only): the balance is
-    /// `M (a_n + a_{n+1})/2 = ½ (Q_n + Q_{n+1}) + μ M Δq` (see [`Newmark::energy_conserving`]).
-    /// With it, `α_e = ½` is the Jacobian factor only: nothing is evaluated at a shifted state.
+    /// Energy-conserving mean-value form: the balance is `M (q̇_{n+1} − q̇_n)/h = ½ (Q_n + Q_{n+1}) +
+    /// μ M Δq` with `Δq = h [(½ − α) q̇_n + (½ + α) q̇_{n+1}]` (see [`Newmark::energy_conserving`],
+    /// [`Newmark::energy_decaying`]); `a` is the step's mean acceleration. With it, `α_e = ½` is the
+    /// Jacobian factor only: nothing is evaluated at a shifted state.
     mean_value: bool,
+    /// α of the mean-value form (0: conserving; > 0: the energy decays by α ‖Δq̇‖²_M per step).
+    dissipation: f64,
 }
 
 /// The shared Newmark-family implementation.
@@ -863,7 +869,16 @@ impl Core {
 
     /// a₁ and v₁ from q₁ (Newmark relations).
     fn kinematics(&mut self, h: f64) {
-        let Scheme { beta, gamma, .. } = self.scheme;
+        let Scheme { beta, gamma, mean_value, dissipation, .. } = self.scheme;
+        if mean_value {
+            // Δq = h [(½ − α) q̇_n + (½ + α) q̇_{n+1}]; a_{n+1} = (q̇_{n+1} − q̇_n)/h.
+            let w = 0.5 + dissipation;
+            for i in 0..self.layout.dof {
+                self.v1[i] = ((self.q1[i] - self.q[i]) / h - (0.5 - dissipation) * self.v[i]) / w;
+                self.a1[i] = (self.v1[i] - self.v[i]) / h;
+            }
+            return;
+        }
         let bh2 = beta * h * h;
         for i in 0..self.layout.dof {
             let base = self.q[i] + h * self.v[i] + h * h * (0.5 - beta) * self.a[i];
@@ -874,11 +889,17 @@ impl Core {
 
     fn newton(&mut self, system: &mut dyn SecondOrderSystem, h: f64, stats: &mut StepStats) -> Result<(), StepError> {
         let n = self.layout.dof;
-        let Scheme { beta, gamma, c, alpha_e, separate_acc, mean_value } = self.scheme;
-        let coeffs = IterationCoefficients {
-            mass: c[0] / ((1.0 - alpha_e) * beta * h * h),
-            damping: gamma / (beta * h),
-            stiffness: 1.0,
+        let Scheme { beta, gamma, c, alpha_e, separate_acc, mean_value, dissipation } = self.scheme;
+        let coeffs = if mean_value {
+            // ∂R/∂q_{n+1} = M/(h²(½+α)) + ½ K + ½ C/(h(½+α)) (+ the μ terms) = ½ S.
+            let w = 0.5 + dissipation;
+            IterationCoefficients { mass: 2.0 / (h * h * w), damping: 1.0 / (h * w), stiffness: 1.0 }
+        } else {
+            IterationCoefficients {
+                mass: c[0] / ((1.0 - alpha_e) * beta * h * h),
+                damping: gamma / (beta * h),
+                stiffness: 1.0,
+            }
         };
         let t_eval = if mean_value { self.t + h } else { self.t + (1.0 - alpha_e) * h };
         let (full, contraction_limit, refresh_after) = match self.options.strategy {
@@ -1157,23 +1178,31 @@ impl Newmark {
                 reason: "must be finite and ≥ 0",
             });
         }
-        let scheme = Scheme { beta, gamma, c: [1.0, 0.0, 0.0], alpha_e: 0.0, separate_acc: false, mean_value: false };
+        let scheme = Scheme {
+            beta,
+            gamma,
+            c: [1.0, 0.0, 0.0],
+            alpha_e: 0.0,
+            separate_acc: false,
+            mean_value: false,
+            dissipation: 0.0,
+        };
         Ok(Self { core: Core::new(system, scheme, options)?, beta, gamma, energy_conserving: false })
     }
 
-    /// The **energy-conserving** average-acceleration scheme: the Newmark relations with β = ¼,
-    /// γ = ½ and the balance in mean-value form (Krenk 2006, *Energy conservation in Newmark based
-    /// time integration algorithms*, CMAME 195)
+    /// The **energy-conserving** average-acceleration scheme: the Newmark kinematics with β = ¼,
+    /// γ = ½ (`Δq = q_{n+1} − q_n = h (q̇_n + q̇_{n+1})/2`) and the balance in mean-value form (Krenk
+    /// 2006, *Energy conservation in Newmark based time integration algorithms*, CMAME 195)
     ///
     /// ```text
-    ///     M (a_n + a_{n+1})/2 = ½ (Q_n + Q_{n+1}) + μ M Δq,      Δq = q_{n+1} − q_n,
+    ///     M (q̇_{n+1} − q̇_n)/h = ½ (Q_n + Q_{n+1}) + μ M Δq,
     ///     μ = [V(q_n) − V(q_{n+1}) − ½ (Q_c,n + Q_c,n+1)·Δq] / (Δqᵀ M Δq)
     /// ```
     ///
     /// with `V`, `Q_c` the system's [`potential`](SecondOrderSystem::potential). The `μ M Δq` term is
     /// Gonzalez's (1996) discrete-gradient correction in the mass metric: with it the
-    /// conservative force does exactly the work `−ΔV` over the step, and since the Newmark
-    /// relations give `ΔT = ½ (a_n + a_{n+1})ᵀ M Δq`, the discrete energy balance
+    /// conservative force does exactly the work `−ΔV` over the step, and since
+    /// `ΔT = (q̇_{n+1} − q̇_n)ᵀ M (q̇_n + q̇_{n+1})/2 = h⁻¹ (q̇_{n+1} − q̇_n)ᵀ M Δq`, the discrete energy balance
     /// `ΔT + ΔV = ½ (Q_nc,n + Q_nc,n+1)·Δq` holds to the Newton tolerance whatever the nonlinearity.
     /// The plain trapezoidal rule ([`average_acceleration`](Self::average_acceleration)) has the
     /// defect `μ Δqᵀ M Δq = O(h³)` per step instead, which on stiff nonlinear problems (thin
@@ -1182,13 +1211,56 @@ impl Newmark {
     /// matrix up to `−2μM`; one potential evaluation and one extra solve per iteration: the
     /// rank-one part `−u ∇μᵀ` (`u = M Δq`) of the Jacobian is applied by Sherman–Morrison, with the
     /// latest tangent `K` standing in for the conservative one — without it Newton fails at
-    /// ωh ≈ 10 on a stiff elastic pendulum. [`Integrator::acceleration`] returns the
-    /// algorithmic acceleration `a`. Fails at the start with [`SolverError::Unsupported`] if the
+    /// ωh ≈ 10 on a stiff elastic pendulum. [`Integrator::acceleration`] returns the step's mean
+    /// acceleration `(q̇_{n+1} − q̇_n)/h`. Fails at the start with [`SolverError::Unsupported`] if the
     /// system does not provide its potential.
     pub fn energy_conserving(system: &dyn SecondOrderSystem, options: NewtonOptions) -> Result<Self, SolverError> {
-        let scheme =
-            Scheme { beta: 0.25, gamma: 0.5, c: [0.5, 0.5, 0.0], alpha_e: 0.5, separate_acc: false, mean_value: true };
+        Self::energy_decaying(system, 0.0, options)
+    }
+
+    /// The mean-value scheme of [`energy_conserving`](Self::energy_conserving) with **controlled
+    /// energy decay**: the positions advance with the velocity weighted towards the new state,
+    ///
+    /// ```text
+    ///     q_{n+1} − q_n = h [(½ − α) q̇_n + (½ + α) q̇_{n+1}],
+    ///     M (q̇_{n+1} − q̇_n) / h = ½ (Q_n + Q_{n+1}) + μ M Δq,        0 ≤ α ≤ ½,
+    /// ```
+    ///
+    /// so that, the conservative mean force doing exactly the work `−ΔV`,
+    /// `ΔT + ΔV = ½ (Q_nc,n + Q_nc,n+1)·Δq − α (Δq̇)ᵀ M Δq̇`: undamped, the energy can only
+    /// decrease, by `α ‖Δq̇‖²_M` per step — a loss that falls on the modes whose velocity changes
+    /// most from step to step (the fast ones), whatever the nonlinearity. α = 0 is the conserving
+    /// scheme (second order); α > 0 is first order (error O(α h)), like Newmark with γ > ½, but,
+    /// unlike γ > ½ or generalized-α, its energy bound holds for nonlinear systems too. Here the
+    /// algorithmic acceleration `a` is the mean acceleration `(q̇_{n+1} − q̇_n)/h` of the step.
+    pub fn energy_decaying(
+        system: &dyn SecondOrderSystem,
+        alpha: f64,
+        options: NewtonOptions,
+    ) -> Result<Self, SolverError> {
+        if !(0.0..=0.5).contains(&alpha) {
+            return Err(SolverError::InvalidParameter {
+                name: "energy dissipation alpha",
+                value: alpha,
+                reason: "must lie in [0, 0.5]",
+            });
+        }
+        let scheme = Scheme {
+            beta: 0.25,
+            gamma: 0.5,
+            c: [1.0, 0.0, 0.0],
+            alpha_e: 0.5,
+            separate_acc: false,
+            mean_value: true,
+            dissipation: alpha,
+        };
         Ok(Self { core: Core::new(system, scheme, options)?, beta: 0.25, gamma: 0.5, energy_conserving: true })
+    }
+
+    /// α of the mean-value forms (0 for [`energy_conserving`](Self::energy_conserving) and for the
+    /// plain Newmark schemes).
+    pub fn dissipation(&self) -> f64 {
+        self.core.scheme.dissipation
     }
 
     /// Whether this is the energy-conserving mean-value form.
@@ -1245,10 +1317,17 @@ impl GeneralizedAlpha {
                 alpha_e: 0.0,
                 separate_acc: true,
                 mean_value: false,
+                dissipation: 0.0,
             },
-            GeneralizedAlphaForm::ChungHulbert => {
-                Scheme { beta, gamma, c: [1.0 - am, am, 0.0], alpha_e: af, separate_acc: false, mean_value: false }
-            }
+            GeneralizedAlphaForm::ChungHulbert => Scheme {
+                beta,
+                gamma,
+                c: [1.0 - am, am, 0.0],
+                alpha_e: af,
+                separate_acc: false,
+                mean_value: false,
+                dissipation: 0.0,
+            },
         };
         Ok(Self { core: Core::new(system, scheme, options)?, params, form })
     }

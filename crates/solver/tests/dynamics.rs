@@ -699,8 +699,10 @@ fn energy_conserving_newmark_needs_the_potential_and_survives_retries() {
     assert!(err.to_string().contains("potential"), "{err}");
     // Adaptive steps with rejections and reverts keep the conserving bookkeeping consistent.
     use solver::integrator::AdaptiveStep;
+    // Tolerances 1e-12: the drift is the Newton tolerance summed over ~1200 attempts.
     let (mut sys, q0, v0) = stiff_spring_pendulum();
-    let mut int = Newmark::energy_conserving(&sys, NewtonOptions::default()).unwrap();
+    let tight = NewtonOptions { increment_tolerance: 1e-12, residual_tolerance: 1e-12, ..NewtonOptions::default() };
+    let mut int = Newmark::energy_conserving(&sys, tight).unwrap();
     int.initialize(&mut sys, 0.0, &q0, &v0).unwrap();
     let e0 = sys.energy(&q0, &v0);
     let options = DriverOptions { adaptive: Some(AdaptiveStep::new(1e-5, 1e-7, 0.5)), ..DriverOptions::new(2.0, 0.5) };
@@ -718,5 +720,89 @@ fn energy_conserving_newmark_needs_the_potential_and_survives_retries() {
     .unwrap();
     println!("{} steps, {} rejected, energy drift {worst:.2e}", run.accepted_steps, run.rejected_steps);
     assert!(run.rejected_steps > 0);
+    // Measured 2.8e-9 of the scale; a bookkeeping slip on revert would leave an O(h³) defect per
+    // step (the trapezoidal rule: 2.6e5 of the scale on this pendulum).
     assert!(worst < 1e-8 * (0.5 * 1e4 * 0.02f64.powi(2) + 0.5), "{worst}");
+}
+
+#[test]
+fn energy_decaying_scheme_loses_exactly_alpha_dv_squared_per_step() {
+    let alpha = 0.1;
+    let h = 0.1;
+    let (mut sys, q0, v0) = stiff_spring_pendulum();
+    let tight = NewtonOptions {
+        increment_tolerance: 1e-12,
+        residual_tolerance: 1e-12,
+        max_iterations: 50,
+        ..Default::default()
+    };
+    let mut int = Newmark::energy_decaying(&sys, alpha, tight).unwrap();
+    assert_eq!(int.dissipation(), alpha);
+    int.initialize(&mut sys, 0.0, &q0, &v0).unwrap();
+    let scale = 0.5 * sys.k * 0.02f64.powi(2) + 0.5;
+    let mut e_prev = sys.energy(&q0, &v0);
+    let stretch = |q: &[f64]| (q[0].hypot(q[1]) - 1.0).abs();
+    let mut worst = 0.0f64;
+    let mut late_stretch = 0.0f64;
+    for n in 0..300 {
+        let v_prev = int.velocity().to_vec();
+        int.step(&mut sys, h).unwrap();
+        let e = sys.energy(int.position(), int.velocity());
+        let dv2: f64 = int.velocity().iter().zip(&v_prev).map(|(a, b)| (a - b) * (a - b)).sum();
+        // ΔE = −α ‖Δq̇‖²_M (unit masses), to the Newton tolerance.
+        worst = worst.max(((e - e_prev) + alpha * dv2).abs() / scale);
+        assert!(e <= e_prev + 1e-10 * scale, "step {n}: energy grew {e_prev} → {e}");
+        e_prev = e;
+        if n >= 250 {
+            late_stretch = late_stretch.max(stretch(int.position()));
+        }
+    }
+    println!("energy identity error {worst:.2e} of scale, spring stretch after 25 s {late_stretch:.2e} (initial 0.02)");
+    assert!(worst < 1e-9, "{worst}");
+    // The stiff spring mode (ωh = 10) is damped out, leaving the static stretch g/k ≈ 1e-3 and the
+    // slow swing's centrifugal part.
+    assert!(late_stretch < 5e-3, "spring mode not damped: stretch {late_stretch}");
+    // α = 0 is the conserving scheme, to the last bit.
+    let (mut s1, q0, v0) = stiff_spring_pendulum();
+    let mut a = Newmark::energy_decaying(&s1, 0.0, NewtonOptions::default()).unwrap();
+    let mut b = Newmark::energy_conserving(&s1, NewtonOptions::default()).unwrap();
+    a.initialize(&mut s1, 0.0, &q0, &v0).unwrap();
+    b.initialize(&mut s1, 0.0, &q0, &v0).unwrap();
+    for _ in 0..20 {
+        a.step(&mut s1, 0.05).unwrap();
+        b.step(&mut s1, 0.05).unwrap();
+    }
+    assert_eq!(a.position(), b.position());
+    assert!(Newmark::energy_decaying(&s1, -0.1, NewtonOptions::default()).is_err());
+    assert!(Newmark::energy_decaying(&s1, 0.6, NewtonOptions::default()).is_err());
+    assert!(Newmark::energy_decaying(&s1, f64::NAN, NewtonOptions::default()).is_err());
+}
+
+#[test]
+fn energy_decaying_scheme_is_first_order_for_positive_alpha() {
+    let make = || {
+        let mut c = chain4().with_mass_coupling(0.2);
+        c.k3 = vec![30.0, 0.0, 50.0, 10.0];
+        c
+    };
+    let t_end = 2.0;
+    let reference = {
+        let mut sys = make();
+        let mut int = Newmark::energy_conserving(&sys, NewtonOptions::default()).unwrap();
+        int.initialize(&mut sys, 0.0, &Q0, &V0).unwrap();
+        run_to(&mut int, &mut sys, t_end, 2.5e-4);
+        int.position().to_vec()
+    };
+    let (mut hs, mut errs) = (vec![], vec![]);
+    for h in [0.01, 0.005, 0.0025] {
+        let mut sys = make();
+        let mut int = Newmark::energy_decaying(&sys, 0.1, NewtonOptions::default()).unwrap();
+        int.initialize(&mut sys, 0.0, &Q0, &V0).unwrap();
+        run_to(&mut int, &mut sys, t_end, h);
+        hs.push(h);
+        errs.push(int.position().iter().zip(&reference).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max));
+    }
+    let slope = loglog_slope(&hs, &errs);
+    println!("α = 0.1: errors {errs:?}, slope {slope:.3}");
+    assert!((slope - 1.0).abs() < 0.15, "slope {slope}");
 }
