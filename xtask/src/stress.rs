@@ -242,6 +242,43 @@ fn through_flat(ctx: &mut Ctx, rows: &mut Vec<Row>) -> Result<(), String> {
             o.wall,
         );
     }
+    // The energy-decaying form on the thin sheet: the energy can only fall, the facet flutter is
+    // damped, and it runs without step rejections.
+    let mut decay = thin.clone();
+    data::set_key(&mut decay, "integrator.energy_dissipation", num(0.05));
+    let o = ctx.run("through-flat-0.127mm-decaying", &decay)?;
+    if !o.completed() {
+        not_completed(rows, case, &o);
+    } else {
+        let th = o.col("probes.csv", "crease.fold_angle")?;
+        let neg = th.iter().position(|&a| a < 0.0);
+        let back = neg.is_some_and(|i| th[i..].iter().any(|&a| a > 0.0));
+        let g = o.summary["energy_balance"]["max_growth"].as_f64().unwrap_or(f64::NAN);
+        let e = energy(&o)?;
+        let fall = (e.mechanical[0] - e.mechanical.last().copied().unwrap_or(f64::NAN)) / e.scale;
+        row(
+            rows,
+            case,
+            "energy-decaying form (α = 0.05): completes; changes sign and comes back; energy never grows (≤ 1e-3 × scale)",
+            back && g <= 1e-3,
+            format!(
+                "{}; growth {g:.1e} × scale, energy removed by the end {fall:.2} × scale; largest row-to-row |Δθ| {:.3} rad",
+                o.status(),
+                max_jump(&th)
+            ),
+            o.wall,
+        );
+    }
+    let mut ga = thin.clone();
+    data::remove_key(&mut ga, "integrator.energy_conserving");
+    data::set_key(&mut ga, "integrator.kind", "generalized-alpha".into());
+    let o = ctx.run("through-flat-0.127mm-galpha", &ga)?;
+    let detail = format!(
+        "{}; energy growth {:.1e} × scale",
+        drift_report(&o),
+        o.summary["energy_balance"]["max_growth"].as_f64().unwrap_or(f64::NAN)
+    );
+    contrast(rows, case, "generalized-α ρ∞ = 0.8, same step", detail, o.wall);
     // Plain trapezoidal on the thin sheet; halvings capped at 3 to bound the cost of the blow-up.
     let mut thin_plain = thin.clone();
     data::remove_key(&mut thin_plain, "integrator.energy_conserving");
@@ -550,6 +587,7 @@ fn bistable_snap(ctx: &mut Ctx, rows: &mut Vec<Row>) -> Result<(), String> {
     for rho in [0.8, 0.5] {
         let mut ga = below.clone();
         data::remove_key(&mut ga, "integrator.energy_conserving");
+        data::remove_key(&mut ga, "integrator.energy_dissipation");
         data::set_key(&mut ga, "integrator.kind", "generalized-alpha".into());
         data::set_key(&mut ga, "integrator.rho_inf", num(rho));
         let o = ctx.run(&format!("bistable-snap-10N-galpha-{rho}"), &ga)?;
@@ -675,6 +713,15 @@ fn write_doc(rows: &[Row], total: f64, path: &Path) -> Result<(), String> {
     md.line("kinematics, with Gonzalez's discrete-gradient term added to the mean force so that it does exactly");
     md.line("the work −ΔV over each step; the balance then holds to the Newton tolerance. `energy.csv` is");
     md.line("computed from the elements, springs and masses, so it measures this and does not assume it.");
+    md.blank();
+    md.line("Conserving is not always what a thin sheet needs: undamped, the 0.127 mm sheet keeps the energy");
+    md.line("that reaches its fast modes, and the fold angle at the crease flutters at the step frequency");
+    md.line("while Newton works hard (many rejected steps). `energy_dissipation = α` (the energy-decaying form,");
+    md.line("`Newmark::energy_decaying`) takes exactly α‖Δq̇‖²_M out per step, so the energy can only fall, for");
+    md.line("any nonlinearity. Generalized-α has no such bound for nonlinear systems: on the bistable pinned");
+    md.line("fold it creates energy and snaps below the limit load (case 6 contrast rows); `summary.json`'s");
+    md.line("`energy_balance.max_growth` (mechanical energy beyond its initial value plus the external work)");
+    md.line("flags such runs and the CLI prints a warning above 1 % of the energy scale.");
     md.blank();
     md.h2("Cases not run here");
     md.line("* **8 — bad input never panics**: property-based fuzzing of the scene reader in");

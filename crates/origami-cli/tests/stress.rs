@@ -493,7 +493,8 @@ damping_per_node = "1e-2 N*mm*s/rad""#,
 /// outer edges pinned — a von Mises arch whose crease line has a second stable position, the mirror
 /// image across the plane of the edges, at fold angle ≈ −20°), shortened to 5 ms. 20 N on the crease
 /// is above the limit load: it snaps through (at ≈ 1.5 ms, with step halvings) and is on the mirror
-/// side by 5 ms (measured θ −17.7°, crease x 6.73 mm vs mirror 6.84 mm); 10 N is below and stays.
+/// side by 5 ms (energy-decaying scheme, α = 0.05: measured θ −19.2°, crease x 6.96 mm vs mirror
+/// 6.84 mm, 20 rejected steps); 10 N is below and stays.
 /// Generalized-α at this step creates energy here (it then snaps spuriously at 10 N over 50 ms,
 /// see `cargo xtask stress`), which summary.json's energy monitor must report.
 #[test]
@@ -534,7 +535,10 @@ fn bistable_fold_snaps_through_above_the_limit_load_only() {
     assert!(min > 15f64.to_radians(), "10 N is below the limit load: min θ {} deg", min.to_degrees());
 
     // Generalized-α on the same scene: energy is created, and the summary says so (stderr too).
-    let ga = below.replace("kind = \"newmark\"\nenergy_conserving = true", "kind = \"generalized-alpha\"");
+    let ga = below.replace(
+        "kind = \"newmark\"\nenergy_conserving = true\nenergy_dissipation = 0.05",
+        "kind = \"generalized-alpha\"",
+    );
     assert_ne!(ga, below);
     let (o, out) = run_scene(&dir, "galpha", &ga);
     assert!(o.status.success(), "{}", stderr(&o));
