@@ -117,6 +117,14 @@ fn growth(e: &Energy) -> f64 {
     (0..e.mechanical.len()).map(|i| e.mechanical[i] - e.mechanical[0] - e.work[i]).fold(f64::NEG_INFINITY, f64::max)
 }
 
+/// Whether a fold-angle history goes below zero (through flat), whether it comes back above zero
+/// after that, and its minimum.
+fn through_flat_and_back(th: &[f64]) -> (bool, bool, f64) {
+    let neg = th.iter().position(|&a| a < 0.0);
+    let back = neg.is_some_and(|i| th[i..].iter().any(|&a| a > 0.0));
+    (neg.is_some(), back, th.iter().cloned().fold(f64::INFINITY, f64::min))
+}
+
 fn max_jump(x: &[f64]) -> f64 {
     x.windows(2).map(|w| (w[1] - w[0]).abs()).fold(0.0, f64::max)
 }
@@ -181,14 +189,12 @@ fn through_flat(ctx: &mut Ctx, rows: &mut Vec<Row>) -> Result<(), String> {
     } else {
         let th = o.col("probes.csv", "crease.fold_angle")?;
         let t = o.col("probes.csv", "time")?;
-        let neg = th.iter().position(|&a| a < 0.0);
-        let back = neg.is_some_and(|i| th[i..].iter().any(|&a| a > 0.0));
-        let min = th.iter().cloned().fold(f64::INFINITY, f64::min);
+        let (crossed, back, min) = through_flat_and_back(&th);
         row(
             rows,
             case,
             "fold angle changes sign and comes back",
-            neg.is_some() && back,
+            crossed && back,
             format!("min θ = {:.2}°, back through flat: {back}", min.to_degrees()),
             o.wall,
         );
@@ -224,9 +230,7 @@ fn through_flat(ctx: &mut Ctx, rows: &mut Vec<Row>) -> Result<(), String> {
         let th = o.col("probes.csv", "crease.fold_angle")?;
         let e = energy(&o)?;
         let d = max_drift(&e.balance) / e.scale;
-        let neg = th.iter().position(|&a| a < 0.0);
-        let back = neg.is_some_and(|i| th[i..].iter().any(|&a| a > 0.0));
-        let min = th.iter().cloned().fold(f64::INFINITY, f64::min);
+        let (_, back, min) = through_flat_and_back(&th);
         row(
             rows,
             case,
@@ -251,8 +255,7 @@ fn through_flat(ctx: &mut Ctx, rows: &mut Vec<Row>) -> Result<(), String> {
         not_completed(rows, case, &o);
     } else {
         let th = o.col("probes.csv", "crease.fold_angle")?;
-        let neg = th.iter().position(|&a| a < 0.0);
-        let back = neg.is_some_and(|i| th[i..].iter().any(|&a| a > 0.0));
+        let (_, back, _) = through_flat_and_back(&th);
         let g = o.summary["energy_balance"]["max_growth"].as_f64().unwrap_or(f64::NAN);
         let e = energy(&o)?;
         let fall = (e.mechanical[0] - e.mechanical.last().copied().unwrap_or(f64::NAN)) / e.scale;

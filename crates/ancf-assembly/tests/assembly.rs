@@ -272,11 +272,9 @@ fn pinned_support_fixes_only_the_position() {
     assert!(system.describe_dof(0).contains("node"));
 }
 
-/// A plate hinged to ground at one corner by a general TSDA about global Z (the seed's rigid
-/// pendulum setup): a rigid rotation by φ about Z through the pivot stores ½kφ², and the
-/// assembled tangent matches finite differences.
-#[test]
-fn ground_tsda_restores_rotation_about_its_axis() {
+/// A 100 × 20 mm plate pinned at one corner and hinged to ground there by a general TSDA about
+/// global Z (the seed's rigid pendulum setup).
+fn plate_hinged_to_ground(law: tsda::LinearSpringDamper) -> System {
     let pm = origami_patterns::plate([0.1, 0.02], [2, 1], 90.0).unwrap().mesh().unwrap();
     let pivot = pm.set("corner-x0y0").unwrap()[0];
     let mut model = Model::from_sheet(pm.mesh.clone(), pet(), PlateSettings::default()).unwrap();
@@ -287,11 +285,17 @@ fn ground_tsda_restores_rotation_about_its_axis() {
     };
     let r = model.reference_state();
     let reference = corner_slots.map(|s| s.coeff * r[s.gvec]);
-    let law = tsda::LinearSpringDamper::new(1000.0, 0.5);
     let tsda = ancf_assembly::RevoluteConnector::to_ground(law, Vec3::z(), corner_slots, reference).unwrap();
     assert_eq!(tsda.rest_angle(), 0.0);
     model.add_connector(Box::new(tsda)).unwrap();
-    let system = System::new(model).unwrap();
+    System::new(model).unwrap()
+}
+
+/// The hinged plate: a rigid rotation by φ about Z through the pivot stores ½kφ², and the
+/// assembled tangent matches finite differences.
+#[test]
+fn ground_tsda_restores_rotation_about_its_axis() {
+    let system = plate_hinged_to_ground(tsda::LinearSpringDamper::new(1000.0, 0.5));
     let reference = system.model().reference_state();
     for phi in [0.2_f64, -1.1, 2.5] {
         let rot = *Rotation3::from_axis_angle(&Unit::new_normalize(Vec3::z()), phi).matrix();
@@ -361,20 +365,8 @@ fn conservative_part_is_minus_the_gradient_of_the_potential() {
 
 #[test]
 fn potential_of_a_ground_tsda_and_refusal_of_non_autonomous_models() {
-    let pm = origami_patterns::plate([0.1, 0.02], [2, 1], 90.0).unwrap().mesh().unwrap();
-    let pivot = pm.set("corner-x0y0").unwrap()[0];
-    let mut model = Model::from_sheet(pm.mesh.clone(), pet(), PlateSettings::default()).unwrap();
-    model.support(pivot, SupportKind::Pinned).unwrap();
-    let corner_slots = {
-        let el = model.elements().iter().find(|e| e.nodes[0] == pivot).unwrap();
-        [el.slots[1], el.slots[2]]
-    };
-    let r = model.reference_state();
-    let reference = corner_slots.map(|s| s.coeff * r[s.gvec]);
     let law = tsda::LinearSpringDamper::new(1000.0, 0.5).with_actuator(Actuation::Constant(0.2));
-    let tsda = ancf_assembly::RevoluteConnector::to_ground(law, Vec3::z(), corner_slots, reference).unwrap();
-    model.add_connector(Box::new(tsda)).unwrap();
-    let system = System::new(model).unwrap();
+    let system = plate_hinged_to_ground(law);
     let (q, _) = perturbed(&system, 17, 0.001);
     let err = potential_gradient_error(&system, &q);
     assert!(err < 1e-6, "ground TSDA: Q_c vs −∂V/∂q {err:e}");

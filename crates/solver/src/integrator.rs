@@ -710,18 +710,7 @@ impl Core {
         }
         let m = self.mean.as_mut().expect("mean-value form");
         m.force.copy_from_slice(&self.eval.force);
-        let start = Instant::now();
-        let res = system.potential(&self.q, &mut m.conservative);
-        let dt = start.elapsed();
-        stats.timing.evaluate += dt;
-        self.counters.timing.evaluate += dt;
-        stats.evaluations += 1;
-        self.counters.evaluations += 1;
-        let value = res.map_err(|source| SolverError::Evaluation { time: t, source })?;
-        m.potential = value.ok_or(SolverError::Unsupported {
-            what: "the energy-conserving Newmark scheme needs the system's potential energy \
-                   (SecondOrderSystem::potential returned None)",
-        })?;
+        m.potential = timed_potential(system, &self.q, &mut m.conservative, t, stats, &mut self.counters)?;
         if !m.potential.is_finite() || m.conservative.iter().any(|x| !x.is_finite()) {
             return Err(SolverError::NonFiniteInput { what: "potential energy or conservative force", dof: 0 });
         }
@@ -821,18 +810,12 @@ impl Core {
         stats: &mut StepStats,
     ) -> Result<(), SolverError> {
         let m = self.mean.as_mut().expect("mean-value form");
-        let start = Instant::now();
-        let res = system.potential(&self.q1, &mut m.conservative1);
-        let dt = start.elapsed();
-        stats.timing.evaluate += dt;
-        self.counters.timing.evaluate += dt;
-        stats.evaluations += 1;
-        self.counters.evaluations += 1;
-        let value = res.map_err(|source| SolverError::Evaluation { time: t, source })?;
-        m.potential1 = value.ok_or(SolverError::Unsupported {
-            what: "the energy-conserving Newmark scheme needs the system's potential energy \
-                   (SecondOrderSystem::potential returned None)",
-        })?;
+        m.potential1 = timed_potential(system, &self.q1, &mut m.conservative1, t, stats, &mut self.counters)?;
+        if !m.potential1.is_finite() {
+            // Reported by the residual check as a non-finite iterate (the step is retried).
+            self.r.fill(f64::NAN);
+            return Ok(());
+        }
         m.force1.copy_from_slice(&self.eval.force);
         for i in 0..self.layout.dof {
             self.dq[i] = self.q1[i] - self.q[i];
@@ -1070,6 +1053,29 @@ impl Core {
         }
         Err(fail(NewtonFailure::MaxIterations, self.options.max_iterations, residual, increment, worst))
     }
+}
+
+/// [`SecondOrderSystem::potential`] at `q`, timed and counted as an evaluation; `None` is
+/// [`SolverError::Unsupported`].
+fn timed_potential(
+    system: &mut dyn SecondOrderSystem,
+    q: &[f64],
+    force: &mut [f64],
+    t: f64,
+    stats: &mut StepStats,
+    counters: &mut Counters,
+) -> Result<f64, SolverError> {
+    let start = Instant::now();
+    let res = system.potential(q, force);
+    let dt = start.elapsed();
+    stats.timing.evaluate += dt;
+    counters.timing.evaluate += dt;
+    stats.evaluations += 1;
+    counters.evaluations += 1;
+    res.map_err(|source| SolverError::Evaluation { time: t, source })?.ok_or(SolverError::Unsupported {
+        what: "the energy-conserving Newmark scheme needs the system's potential energy \
+               (SecondOrderSystem::potential returned None)",
+    })
 }
 
 impl MeanValue {

@@ -587,7 +587,7 @@ fn spring_pendulum_drift(int: &mut dyn Integrator, steps: usize, h: f64) -> Opti
 fn energy_conserving_newmark_holds_the_energy_where_the_trapezoidal_rule_does_not() {
     let h = 0.1;
     let opts = NewtonOptions { max_iterations: 50, ..NewtonOptions::default() };
-    let mut sys = stiff_spring_pendulum().0;
+    let sys = stiff_spring_pendulum().0;
     let mut trapezoidal = Newmark::average_acceleration(&sys, opts).unwrap();
     let plain = spring_pendulum_drift(&mut trapezoidal, 300, h);
     let mut conserving = Newmark::energy_conserving(&sys, opts).unwrap();
@@ -599,27 +599,31 @@ fn energy_conserving_newmark_holds_the_energy_where_the_trapezoidal_rule_does_no
     // notice a conserving scheme that had quietly become the trapezoidal rule.
     assert!(plain.is_none_or(|d| d > 1e3 * exact.max(1e-10)), "{plain:?} vs {exact}");
     assert!(conserving.is_energy_conserving() && !trapezoidal.is_energy_conserving());
-    // Not used beyond construction.
-    let _ = &mut sys;
+}
+
+/// Nonlinear chain (cubic springs, and atan springs if `atan`) with a non-diagonal mass matrix.
+fn nonlinear_chain(atan: bool) -> Chain {
+    let mut c = chain4().with_mass_coupling(0.2);
+    c.k3 = vec![30.0, 0.0, 50.0, 10.0];
+    if atan {
+        c.ka = vec![0.0, 5.0, 0.0, 2.0];
+    }
+    c
+}
+
+/// Positions at `t_end` by the energy-conserving scheme at a fine step (h = 2.5e-4).
+fn conserving_reference(mut sys: Chain, t_end: f64) -> Vec<f64> {
+    let mut int = Newmark::energy_conserving(&sys, NewtonOptions::default()).unwrap();
+    int.initialize(&mut sys, 0.0, &Q0, &V0).unwrap();
+    run_to(&mut int, &mut sys, t_end, 2.5e-4);
+    int.position().to_vec()
 }
 
 #[test]
 fn energy_conserving_newmark_is_second_order_and_conserves_on_a_nonlinear_chain() {
-    // Nonlinear (cubic + atan) chain with a non-diagonal mass matrix.
-    let make = || {
-        let mut c = chain4().with_mass_coupling(0.2);
-        c.k3 = vec![30.0, 0.0, 50.0, 10.0];
-        c.ka = vec![0.0, 5.0, 0.0, 2.0];
-        c
-    };
+    let make = || nonlinear_chain(true);
     let t_end = 2.0;
-    let reference = {
-        let mut sys = make();
-        let mut int = Newmark::energy_conserving(&sys, NewtonOptions::default()).unwrap();
-        int.initialize(&mut sys, 0.0, &Q0, &V0).unwrap();
-        run_to(&mut int, &mut sys, t_end, 2.5e-4);
-        int.position().to_vec()
-    };
+    let reference = conserving_reference(make(), t_end);
     let (mut hs, mut errs) = (vec![], vec![]);
     for h in [0.02, 0.01, 0.005] {
         let mut sys = make();
@@ -780,19 +784,9 @@ fn energy_decaying_scheme_loses_exactly_alpha_dv_squared_per_step() {
 
 #[test]
 fn energy_decaying_scheme_is_first_order_for_positive_alpha() {
-    let make = || {
-        let mut c = chain4().with_mass_coupling(0.2);
-        c.k3 = vec![30.0, 0.0, 50.0, 10.0];
-        c
-    };
+    let make = || nonlinear_chain(false);
     let t_end = 2.0;
-    let reference = {
-        let mut sys = make();
-        let mut int = Newmark::energy_conserving(&sys, NewtonOptions::default()).unwrap();
-        int.initialize(&mut sys, 0.0, &Q0, &V0).unwrap();
-        run_to(&mut int, &mut sys, t_end, 2.5e-4);
-        int.position().to_vec()
-    };
+    let reference = conserving_reference(make(), t_end);
     let (mut hs, mut errs) = (vec![], vec![]);
     for h in [0.01, 0.005, 0.0025] {
         let mut sys = make();
