@@ -1284,7 +1284,8 @@ impl Newmark {
         Self::new(system, 0.25, 0.5, options)
     }
 
-    /// (β, γ).
+    /// (β, γ). For the mean-value forms, (¼, ½): their kinematics for α = 0 (see
+    /// [`dissipation`](Self::dissipation) for α > 0, which do not follow the Newmark relations).
     pub fn parameters(&self) -> (f64, f64) {
         (self.beta, self.gamma)
     }
