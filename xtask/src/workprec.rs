@@ -31,6 +31,8 @@ struct Setting {
 enum Integrator {
     Newmark,
     Alpha(f64),
+    /// The mean-value Newmark form: energy-conserving (α = 0) or energy-decaying (α > 0).
+    MeanValue(f64),
 }
 
 impl Setting {
@@ -43,6 +45,8 @@ impl Setting {
         let i = match self.integrator {
             Integrator::Newmark => "Newmark ¼,½".to_string(),
             Integrator::Alpha(r) => format!("GA ρ∞={r}"),
+            Integrator::MeanValue(a) if a == 0.0 => "energy-conserving Newmark".to_string(),
+            Integrator::MeanValue(a) => format!("energy-decaying α={a}"),
         };
         format!("{m}, h={} ms, {i}, {} Newton, Gauss {}", self.dt * 1e3, self.newton, self.gauss)
     }
@@ -52,7 +56,7 @@ impl Setting {
         data::set_key(&mut s, mesh_key, Value::Array(vec![Value::Integer(self.mesh[0]), Value::Integer(self.mesh[1])]));
         data::set_key(&mut s, "integrator.time_step", Value::Float(self.dt));
         data::set_key(&mut s, "integrator.duration", Value::Float(duration));
-        for k in ["rho_inf", "beta", "gamma", "adaptive"] {
+        for k in ["rho_inf", "beta", "gamma", "adaptive", "energy_conserving", "energy_dissipation"] {
             data::remove_key(&mut s, &format!("integrator.{k}"));
         }
         match self.integrator {
@@ -60,6 +64,13 @@ impl Setting {
             Integrator::Alpha(r) => {
                 data::set_key(&mut s, "integrator.kind", Value::String("generalized-alpha".into()));
                 data::set_key(&mut s, "integrator.rho_inf", Value::Float(r));
+            }
+            Integrator::MeanValue(a) => {
+                data::set_key(&mut s, "integrator.kind", Value::String("newmark".into()));
+                data::set_key(&mut s, "integrator.energy_conserving", Value::Boolean(true));
+                if a > 0.0 {
+                    data::set_key(&mut s, "integrator.energy_dissipation", Value::Float(a));
+                }
             }
         }
         data::set_key(&mut s, "integrator.newton", Value::String(self.newton.into()));
@@ -196,6 +207,9 @@ fn run_case(runner: &mut Runner, c: &WpCase) -> Result<CaseResult, String> {
     plan.push(("integrator", Setting { integrator: Integrator::Newmark, ..c.base.clone() }, "Newmark".into()));
     for &r in &c.rhos {
         plan.push(("integrator", Setting { integrator: Integrator::Alpha(r), ..c.base.clone() }, format!("ρ∞={r}")));
+    }
+    for (a, name) in [(0.0, "energy-conserving".to_string()), (0.05, "energy-decaying α=0.05".to_string())] {
+        plan.push(("integrator", Setting { integrator: Integrator::MeanValue(a), ..c.base.clone() }, name));
     }
     for n in ["full", "modified"] {
         plan.push(("Newton", Setting { newton: n, ..c.base.clone() }, n.to_string()));
