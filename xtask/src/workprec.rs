@@ -45,7 +45,7 @@ impl Setting {
         let i = match self.integrator {
             Integrator::Newmark => "Newmark ¼,½".to_string(),
             Integrator::Alpha(r) => format!("GA ρ∞={r}"),
-            Integrator::MeanValue(a) if a == 0.0 => "energy-conserving Newmark".to_string(),
+            Integrator::MeanValue(0.0) => "energy-conserving Newmark".to_string(),
             Integrator::MeanValue(a) => format!("energy-decaying α={a}"),
         };
         format!("{m}, h={} ms, {i}, {} Newton, Gauss {}", self.dt * 1e3, self.newton, self.gauss)
