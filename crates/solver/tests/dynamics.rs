@@ -619,6 +619,19 @@ fn conserving_reference(mut sys: Chain, t_end: f64) -> Vec<f64> {
     int.position().to_vec()
 }
 
+/// Largest relative drift of `½vᵀMv + V` over `steps` steps of `h` from (Q0, V0).
+fn chain_energy_drift(int: &mut dyn Integrator, sys: &mut Chain, steps: usize, h: f64) -> f64 {
+    let e0 = sys.total_energy(&Q0, &V0);
+    int.initialize(sys, 0.0, &Q0, &V0).unwrap();
+    let mut drift = 0.0f64;
+    for _ in 0..steps {
+        int.step(sys, h).unwrap();
+        let (q, v) = (int.position().to_vec(), int.velocity().to_vec());
+        drift = drift.max((sys.total_energy(&q, &v) - e0).abs() / e0);
+    }
+    drift
+}
+
 #[test]
 fn energy_conserving_newmark_is_second_order_and_conserves_on_a_nonlinear_chain() {
     let make = || nonlinear_chain(true);
@@ -627,17 +640,9 @@ fn energy_conserving_newmark_is_second_order_and_conserves_on_a_nonlinear_chain(
     let (mut hs, mut errs) = (vec![], vec![]);
     for h in [0.02, 0.01, 0.005] {
         let mut sys = make();
-        let e0 = sys.total_energy(&Q0, &V0);
         let tight = NewtonOptions { increment_tolerance: 1e-13, residual_tolerance: 1e-13, ..NewtonOptions::default() };
         let mut int = Newmark::energy_conserving(&sys, tight).unwrap();
-        int.initialize(&mut sys, 0.0, &Q0, &V0).unwrap();
-        let mut drift = 0.0f64;
-        let steps = (t_end / h).round() as usize;
-        for _ in 0..steps {
-            int.step(&mut sys, h).unwrap();
-            let (q, v) = (int.position().to_vec(), int.velocity().to_vec());
-            drift = drift.max((sys.total_energy(&q, &v) - e0).abs() / e0);
-        }
+        let drift = chain_energy_drift(&mut int, &mut sys, (t_end / h).round() as usize, h);
         let err = int.position().iter().zip(&reference).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
         println!("h {h}: error {err:.3e}, energy drift {drift:.2e}, last μ {:.2e}", int.discrete_gradient_multiplier());
         assert!(drift < 1e-10, "h {h}: drift {drift}");
@@ -649,15 +654,8 @@ fn energy_conserving_newmark_is_second_order_and_conserves_on_a_nonlinear_chain(
     // The trapezoidal rule on the same chain at the coarsest step: a visible O(h²) energy error,
     // so the 1e-10 above is a property of the correction, not of the problem.
     let mut sys = make();
-    let e0 = sys.total_energy(&Q0, &V0);
     let mut int = Newmark::average_acceleration(&sys, NewtonOptions::default()).unwrap();
-    int.initialize(&mut sys, 0.0, &Q0, &V0).unwrap();
-    let mut drift = 0.0f64;
-    for _ in 0..100 {
-        int.step(&mut sys, 0.02).unwrap();
-        let (q, v) = (int.position().to_vec(), int.velocity().to_vec());
-        drift = drift.max((sys.total_energy(&q, &v) - e0).abs() / e0);
-    }
+    let drift = chain_energy_drift(&mut int, &mut sys, 100, 0.02);
     println!("trapezoidal drift at h = 0.02: {drift:.2e}");
     assert!(drift > 1e-6, "{drift}");
 }
