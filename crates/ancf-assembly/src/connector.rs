@@ -233,6 +233,16 @@ impl<L: MomentLaw> RevoluteConnector<L> {
     pub fn rest_angle(&self) -> f64 {
         self.tsda.rest_angle
     }
+
+    /// The two TSDA ends from the local slots (`velocities(k)`: rates of the node whose `r_x` is slot
+    /// `k`), and the response block of local slot 0 (2 for a ground TSDA, whose end `i` is ground).
+    fn ends(&self, e: &[Vec3], velocities: impl Fn(usize) -> [Vec3; 2]) -> (tsda::TsdaEnd, tsda::TsdaEnd, usize) {
+        let node = |k: usize| tsda::TsdaEnd::Node { coordinates: [e[k], e[k + 1]], velocities: velocities(k) };
+        match self.ground {
+            Some(g) => (tsda::TsdaEnd::Ground(g), node(0), 1usize),
+            None => (node(0), node(2), 0usize),
+        }
+    }
 }
 
 impl<L: MomentLaw> Connector for RevoluteConnector<L> {
@@ -247,11 +257,7 @@ impl<L: MomentLaw> Connector for RevoluteConnector<L> {
         t: f64,
         out: ConnectorOutput<'_>,
     ) -> Result<ConnectorEnergy, ConnectorError> {
-        let node = |k: usize| tsda::TsdaEnd::Node { coordinates: [e[k], e[k + 1]], velocities: [v[k], v[k + 1]] };
-        let (end_i, end_j, first) = match self.ground {
-            Some(g) => (tsda::TsdaEnd::Ground(g), node(0), 1usize),
-            None => (node(0), node(2), 0usize),
-        };
+        let (end_i, end_j, first) = self.ends(e, |k| [v[k], v[k + 1]]);
         let r = self.tsda.evaluate(&end_i, &end_j, t)?;
         // Response blocks are (i.r_x, i.r_y, j.r_x, j.r_y); a ground end owns blocks 0, 1.
         let n = self.slots.len();
@@ -281,12 +287,7 @@ impl<L: MomentLaw> Connector for RevoluteConnector<L> {
     }
 
     fn conservative(&self, e: &[Vec3], force: &mut [Vec3]) -> Result<Option<f64>, ConnectorError> {
-        let zero = [Vec3::zeros(); 2];
-        let node = |k: usize| tsda::TsdaEnd::Node { coordinates: [e[k], e[k + 1]], velocities: zero };
-        let (end_i, end_j, first) = match self.ground {
-            Some(g) => (tsda::TsdaEnd::Ground(g), node(0), 1usize),
-            None => (node(0), node(2), 0usize),
-        };
+        let (end_i, end_j, first) = self.ends(e, |_| [Vec3::zeros(); 2]);
         let Some(c) = self.tsda.conservative_force(&end_i, &end_j)? else {
             return Ok(None);
         };
