@@ -87,6 +87,23 @@ proptest! {
     }
 
     #[test]
+    fn newmark_and_energy_keys_never_panic(
+        key in prop::sample::select(vec!["beta", "gamma", "energy_conserving", "energy_dissipation"]),
+        value in prop_oneof![
+            Just("true".to_string()), Just("false".to_string()), Just("\"yes\"".to_string()),
+            Just("0.5".to_string()), Just("0.25".to_string()), number(),
+        ],
+    ) {
+        let newmark = BASE.replacen(
+            "kind = \"generalized-alpha\"\nrho_inf = 0.8",
+            "kind = \"newmark\"\nbeta = 0.25\ngamma = 0.5\nenergy_conserving = true\nenergy_dissipation = 0.05",
+            1,
+        );
+        assert_ne!(newmark, BASE, "the base scene's integrator block changed: update this test");
+        check(&set(&newmark, key, &value));
+    }
+
+    #[test]
     fn mesh_counts_never_panic(value in counts()) {
         check(&set(BASE, "elements_per_facet", &value));
         check(&set(MIURA, "elements_per_facet", &value));
