@@ -798,3 +798,35 @@ fn energy_decaying_scheme_is_first_order_for_positive_alpha() {
     println!("α = 0.1: errors {errs:?}, slope {slope:.3}");
     assert!((slope - 1.0).abs() < 0.15, "slope {slope}");
 }
+
+/// Generalized-α's spectral-radius analysis is linear: on the stiff elastic pendulum (ωh = 10) it
+/// creates energy in every form and ρ∞ (Arnold–Brüls ρ∞ = 0.8: +1.92e3 J from 2.5 J in 300 steps;
+/// an independent transcription of the same equations in Python gives 1923.9, 751.1 and 651.5 J for
+/// ρ∞ = 0.8, 0.5, 0 — the method, not this code). The energy-decaying scheme at the same step
+/// cannot (its bound holds for any nonlinearity). This is why `summary.json` reports energy growth.
+#[test]
+fn generalized_alpha_creates_energy_on_a_stiff_nonlinear_pendulum_the_decaying_scheme_cannot() {
+    let growth = |int: &mut dyn Integrator| {
+        let (mut sys, q0, v0) = stiff_spring_pendulum();
+        int.initialize(&mut sys, 0.0, &q0, &v0).unwrap();
+        let e0 = sys.energy(&q0, &v0);
+        let mut worst = f64::NEG_INFINITY;
+        for _ in 0..300 {
+            int.step(&mut sys, 0.1).unwrap();
+            worst = worst.max(sys.energy(int.position(), int.velocity()) - e0);
+        }
+        worst
+    };
+    let sys = stiff_spring_pendulum().0;
+    let opts = NewtonOptions { max_iterations: 50, ..Default::default() };
+    for (rho, expected) in [(0.8, 1923.9), (0.5, 751.1), (0.0, 651.5)] {
+        let mut ga = GeneralizedAlpha::new(&sys, rho, GeneralizedAlphaForm::ArnoldBruls, opts).unwrap();
+        let g = growth(&mut ga);
+        println!("generalized-α ρ∞ = {rho}: energy growth {g:.4e} J");
+        assert!((g - expected).abs() < 1e-3 * expected, "ρ∞ = {rho}: {g} vs the independent {expected}");
+    }
+    let mut decaying = Newmark::energy_decaying(&sys, 0.1, opts).unwrap();
+    let g = growth(&mut decaying);
+    println!("energy-decaying α = 0.1: energy growth {g:.3e} J");
+    assert!(g <= 1e-9, "{g}");
+}
