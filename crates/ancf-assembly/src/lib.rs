@@ -116,6 +116,14 @@ pub enum AssemblyError {
     /// integration).
     #[error("no potential energy for energy-conserving integration: {0}")]
     NoPotential(String),
+    /// A connector's potential could not be evaluated (e.g. a degenerate crease).
+    #[error("connector {connector} (potential): {message}")]
+    ConnectorPotential {
+        /// Connector index.
+        connector: usize,
+        /// Cause.
+        message: String,
+    },
     /// A connector could not be evaluated (e.g. a degenerate crease).
     #[error("connector {connector} at t = {time}: {message}")]
     Connector {

@@ -563,7 +563,7 @@ impl System {
     /// # Errors
     /// [`AssemblyError::NoPotential`] if the model is not autonomous (prescribed motion, a gravity
     /// factor history) or a connector does not know its potential;
-    /// [`AssemblyError::Connector`] if a connector cannot be evaluated.
+    /// [`AssemblyError::ConnectorPotential`] if a connector cannot be evaluated.
     pub fn potential(&self, ws: &mut Workspace, q: &[f64], force: &mut [f64]) -> Result<f64, AssemblyError> {
         if self.model.gravity_factor.is_some() {
             return Err(AssemblyError::NoPotential("gravity follows a load-factor history".into()));
@@ -614,7 +614,7 @@ impl System {
             }
             let v = con
                 .conservative(&local.e[..n], &mut local.f[..n])
-                .map_err(|e| AssemblyError::Connector { connector: ci, time: f64::NAN, message: e.0 })?
+                .map_err(|e| AssemblyError::ConnectorPotential { connector: ci, message: e.0 })?
                 .ok_or_else(|| AssemblyError::NoPotential(format!("connector {ci} does not provide its potential")))?;
             potential += v;
             let rows = &self.connector_rows[ci];
