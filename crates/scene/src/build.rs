@@ -153,10 +153,17 @@ impl MomentLaw for SceneMomentLaw {
         m
     }
     fn potential(&self, psi: f64) -> Option<f64> {
-        self.spring.map(|k| {
+        // A law without a spring stores nothing: its potential is known to be zero.
+        Some(self.spring.map_or(0.0, |k| {
             bump(self.counter(0));
             0.5 * k * psi * psi
-        })
+        }))
+    }
+    fn elastic_moment(&self, psi: f64) -> Option<f64> {
+        Some(self.spring.map_or(0.0, |k| {
+            bump(self.counter(0));
+            k * psi
+        }))
     }
     fn actuator_moment(&self, time: f64) -> f64 {
         self.actuator.as_ref().map_or(0.0, |a| {

@@ -361,6 +361,12 @@ fn effects_that_are_off_are_never_evaluated() {
     let n = built.counts();
     assert_eq!(n.crease_spring, 0, "{n:?}");
     assert!(n.crease_damper > 0, "{n:?}");
+    // Its potential (energy-conserving integration) is known — zero for the creases — and taking
+    // it evaluates neither the absent spring nor the damper.
+    let q = built.system.reference_free();
+    let mut qc = vec![0.0; q.len()];
+    built.system.potential(&mut built.system.workspace(), &q, &mut qc).expect("damper-only creases have a potential");
+    assert_eq!(built.counts(), n, "the potential evaluated a crease term");
 
     // Masses off: parsed, not assembled.
     let src = data("simple_fold.toml").replace("masses = true", "masses = false");
