@@ -327,16 +327,36 @@ fn nearly_closed(ctx: &mut Ctx, rows: &mut Vec<Row>) -> Result<(), String> {
     Ok(())
 }
 
+/// Largest |Δ(a) − Δ(b)| of a probe column's change from its start, over the times both runs
+/// recorded (each run's own output times; a halved step adds rows the other run lacks).
+fn history_difference(a: &Out, b: &Out, column: &str) -> Result<f64, String> {
+    let (ta, za) = (a.col("probes.csv", "time")?, a.col("probes.csv", column)?);
+    let (tb, zb) = (b.col("probes.csv", "time")?, b.col("probes.csv", column)?);
+    let (a0, b0) = (za.first().copied().unwrap_or(f64::NAN), zb.first().copied().unwrap_or(f64::NAN));
+    let mut worst = 0.0f64;
+    let mut j = 0;
+    for (t, z) in ta.iter().zip(&za) {
+        while j < tb.len() && tb[j] < t - 1e-12 {
+            j += 1;
+        }
+        if j < tb.len() && (tb[j] - t).abs() <= 1e-12 {
+            worst = worst.max(((z - a0) - (zb[j] - b0)).abs());
+        }
+    }
+    Ok(worst)
+}
+
 fn thin_stiff(ctx: &mut Ctx, rows: &mut Vec<Row>) -> Result<(), String> {
     let case = "3 thin and stiff";
     let base = scene("thin-stiff.toml")?;
+    let meshes = [1i64, 2, 4, 8];
     let mut conds = Vec::new();
     for ratio in [1e-2, 1e-3, 1e-4] {
-        let mut drops = Vec::new();
+        let mut runs = Vec::new();
         let mut info = Vec::new();
         let mut wall = 0.0;
-        let mut ok = true;
-        for n in [2i64, 4] {
+        let mut clean = true;
+        for n in meshes {
             let mut s = base.clone();
             data::set_key(&mut s, "sheet.thickness", num(ratio * 0.020));
             data::set_key(&mut s, "pattern.elements_per_facet", toml::Value::Array(vec![n.into(), n.into()]));
@@ -344,39 +364,66 @@ fn thin_stiff(ctx: &mut Ctx, rows: &mut Vec<Row>) -> Result<(), String> {
             wall += o.wall;
             if !o.completed() {
                 not_completed(rows, case, &o);
-                ok = false;
+                clean = false;
                 continue;
             }
             let c = o.summary["condition_estimate"].as_f64().unwrap_or(f64::NAN);
-            if n == 4 {
+            let rejected = o.summary["rejected_steps"].as_u64().unwrap_or(u64::MAX);
+            clean &= rejected == 0;
+            info.push(format!("{n}×{n}: {}, cond {c:.2e}", o.status()));
+            if n == 8 {
                 conds.push(c);
             }
-            let z = o.col("probes.csv", "marker.z")?;
-            drops.push(z.last().unwrap_or(&f64::NAN) - z[0]);
-            info.push(format!("{n}×{n}: {}, cond {c:.2e}", o.status()));
+            runs.push((n, o));
         }
-        if !ok || drops.len() < 2 {
-            continue;
-        }
-        let diff = (drops[1] - drops[0]).abs() / drops[1].abs();
         row(
             rows,
             case,
-            &format!("t/w = {ratio:.0e}: completed, meshes agree within 10 %"),
-            diff < 0.1 && drops[1] < 0.0,
-            format!(
-                "{}; drop {:.4} mm vs {:.4} mm, difference {:.2} %",
-                info.join("; "),
-                drops[0] * 1e3,
-                drops[1] * 1e3,
-                diff * 100.0
-            ),
+            &format!("t/w = {ratio:.0e}: Newton converges at the scene's step on all four meshes (no rejected step)"),
+            clean && runs.len() == meshes.len(),
+            info.join("; "),
             wall,
+        );
+        if runs.len() < meshes.len() {
+            continue;
+        }
+        let finest = &runs[meshes.len() - 1].1;
+        let z = finest.col("probes.csv", "marker.z")?;
+        let range = z.iter().map(|v| (v - z[0]).abs()).fold(0.0, f64::max);
+        let mut errs = Vec::new();
+        for (_, o) in &runs[..meshes.len() - 1] {
+            errs.push(history_difference(o, finest, "marker.z")? / range);
+        }
+        let (e2, e4) = (errs[1], errs[2]);
+        row(
+            rows,
+            case,
+            &format!("t/w = {ratio:.0e}: mesh convergence — payload history of 4×4 within 1 % of 8×8, closer than 2×2"),
+            range > 0.0 && e4 <= 0.01 && e4 < e2,
+            format!(
+                "max difference to 8×8 in % of its {:.3} mm drop: 1×1 {:.3} %, 2×2 {:.3} %, 4×4 {:.4} %",
+                range * 1e3,
+                errs[0] * 100.0,
+                e2 * 100.0,
+                e4 * 100.0
+            ),
+            0.0,
         );
     }
     let grows = conds.len() == 3 && conds.iter().all(|c| c.is_finite()) && conds.windows(2).all(|w| w[1] > w[0]);
     let list: Vec<String> = conds.iter().map(|c| format!("{c:.2e}")).collect();
-    row(rows, case, "condition estimate finite, grows with slenderness (4×4)", grows, list.join(" < "), 0.0);
+    row(rows, case, "condition estimate finite, grows with slenderness (8×8)", grows, list.join(" < "), 0.0);
+    // Without the residual backtracking the 2 µm sheet on 2×2 needs a halved step where it wrinkles.
+    let mut s = base.clone();
+    data::set_key(&mut s, "sheet.thickness", num(1e-4 * 0.020));
+    data::set_key(&mut s, "pattern.elements_per_facet", toml::Value::Array(vec![2.into(), 2.into()]));
+    data::set_key(&mut s, "integrator.max_backtracks", toml::Value::Integer(0));
+    let o = ctx.run("thin-1e-4-2x2-no-backtracking", &s)?;
+    let first = o.summary["rejections"]
+        .get(0)
+        .map(|r| format!("; first at t = {:.4} s: {}", r["time"].as_f64().unwrap_or(f64::NAN), r["reason"]))
+        .unwrap_or_default();
+    contrast(rows, case, "t/w = 1e-4, 2×2, residual backtracking off", format!("{}{first}", o.status()), o.wall);
     Ok(())
 }
 
@@ -549,15 +596,23 @@ fn bistable_snap(ctx: &mut Ctx, rows: &mut Vec<Row>) -> Result<(), String> {
     if o.completed() {
         let (th, x, _) = finals(&o)?;
         let rej = o.summary["rejected_steps"].as_u64();
+        let log = o.summary["rejections"].as_array().map_or(&[][..], Vec::as_slice);
+        // Every rejection is listed (up to the CLI's cap of 100) with its time and reason.
+        let listed = rej.is_some_and(|n| log.len() as u64 == n.min(100))
+            && log.iter().all(|r| r["time"].is_number() && r["reason"].is_string());
+        let mut times: Vec<String> =
+            log.iter().filter_map(|r| r["time"].as_f64()).map(|t| format!("{:.1}", t * 1e3)).collect();
+        times.dedup();
         let g = growth(&o);
         row(
             rows,
             case,
-            "20 N (above the limit load): completes, rejected steps reported, ends on the mirror side, no energy created",
-            rej.is_some() && th < -15f64.to_radians() && (x - mirror).abs() <= 0.1 * mirror && g <= 1e-2,
+            "20 N (above the limit load): completes, rejected steps reported (each with time and reason), ends on the mirror side, no energy created",
+            listed && th < -15f64.to_radians() && (x - mirror).abs() <= 0.1 * mirror && g <= 1e-2,
             format!(
-                "{}; final θ {:.2}°, crease x {:.3} mm (mirror {:.3} mm); energy growth {g:.1e} × scale",
+                "{}, rejected at t = {} ms; final θ {:.2}°, crease x {:.3} mm (mirror {:.3} mm); energy growth {g:.1e} × scale",
                 o.status(),
+                times.join(", "),
                 th.to_degrees(),
                 x * 1e3,
                 mirror * 1e3

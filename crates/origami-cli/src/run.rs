@@ -12,7 +12,7 @@ use solver::integrator::{
     NewtonOptions, NewtonStrategy, StepStats,
 };
 use solver::linear::{iteration_matrix, IterationCoefficients, SparseLu};
-use solver::statics::{StaticOptions, StaticSolver};
+use solver::statics::{LineSearch, StaticOptions, StaticSolver};
 use solver::{Evaluation, Pattern, Request, SecondOrderSystem, SolverError, SystemError};
 use std::io::IsTerminal;
 use std::ops::ControlFlow;
@@ -91,6 +91,19 @@ struct Counting<'a> {
     inner: &'a mut dyn Integrator,
     failed: usize,
     reverted: usize,
+    /// The first [`REJECTION_LOG_LIMIT`] rejected attempts, for summary.json `rejections`.
+    log: Vec<serde_json::Value>,
+}
+
+/// How many rejected attempts summary.json lists one by one (the count is always complete).
+const REJECTION_LOG_LIMIT: usize = 100;
+
+impl Counting<'_> {
+    fn note(&mut self, entry: impl FnOnce() -> serde_json::Value) {
+        if self.log.len() < REJECTION_LOG_LIMIT {
+            self.log.push(entry());
+        }
+    }
 }
 
 impl Integrator for Counting<'_> {
@@ -104,9 +117,31 @@ impl Integrator for Counting<'_> {
         self.inner.initialize(system, t0, q0, v0)
     }
     fn step(&mut self, system: &mut dyn SecondOrderSystem, h: f64) -> std::result::Result<StepStats, SolverError> {
+        let t = self.inner.time();
         let r = self.inner.step(system, h);
-        if r.is_err() {
+        if let Err(e) = &r {
             self.failed += 1;
+            self.note(|| match e {
+                SolverError::StepFailed {
+                    reason,
+                    iterations,
+                    residual,
+                    increment,
+                    worst_dof,
+                    worst_dof_description,
+                    ..
+                } => json!({
+                    "time": t,
+                    "step_size": h,
+                    "reason": reason.to_string(),
+                    "newton_iterations": iterations,
+                    "scaled_residual": residual, // NaN is written as null
+                    "scaled_increment": increment,
+                    "worst_dof": worst_dof,
+                    "worst_dof_description": worst_dof_description,
+                }),
+                other => json!({ "time": t, "step_size": h, "reason": other.to_string() }),
+            });
         }
         r
     }
@@ -129,6 +164,8 @@ impl Integrator for Counting<'_> {
         let r = self.inner.revert();
         if r {
             self.reverted += 1;
+            let t = self.inner.time();
+            self.note(|| json!({ "time": t, "reason": "local error estimate above the adaptive tolerance" }));
         }
         r
     }
@@ -547,6 +584,8 @@ struct Totals {
     factorize: Option<Duration>,
     solve: Option<Duration>,
     final_time: f64,
+    /// summary.json `rejections`: the first rejected attempts with their reasons.
+    rejections: Vec<serde_json::Value>,
 }
 
 /// Parse, build (with the load factor for static scenes) and explain errors as the CLI does.
@@ -598,6 +637,11 @@ fn integrator_json(kind: &IntegratorKind, s: &origami_scene::IntegratorSettings)
         m.insert("tolerance".into(), json!(s.tolerance));
         m.insert("max_iterations".into(), json!(s.max_iterations));
         m.insert("max_step_halvings".into(), json!(s.max_step_halvings));
+        let backtracks = match kind {
+            IntegratorKind::Static { .. } => s.max_backtracks.unwrap_or(LineSearch::default().max_backtracks),
+            _ => s.max_backtracks.unwrap_or(NewtonOptions::default().max_backtracks),
+        };
+        m.insert("max_backtracks".into(), json!(backtracks));
     }
     v
 }
@@ -692,6 +736,12 @@ pub fn run(args: &RunArgs) -> std::result::Result<String, CliError> {
                     residual_tolerance: settings.tolerance,
                     ..StaticOptions::default()
                 };
+                let options = match settings.max_backtracks {
+                    Some(max_backtracks) => {
+                        StaticOptions { line_search: LineSearch { max_backtracks, ..options.line_search }, ..options }
+                    }
+                    None => options,
+                };
                 let r = StaticSolver::new(&sys, options).and_then(|mut solver| {
                     let mut q = q0.clone();
                     let mut levels = 0usize;
@@ -733,6 +783,10 @@ pub fn run(args: &RunArgs) -> std::result::Result<String, CliError> {
                     residual_tolerance: settings.tolerance,
                     ..NewtonOptions::default()
                 };
+                let newton = match settings.max_backtracks {
+                    Some(max_backtracks) => NewtonOptions { max_backtracks, ..newton },
+                    None => newton,
+                };
                 let made: std::result::Result<Box<dyn Integrator>, SolverError> = match kind {
                     IntegratorKind::GeneralizedAlpha { rho_inf } => {
                         GeneralizedAlpha::new(&sys, rho_inf, GeneralizedAlphaForm::ArnoldBruls, newton)
@@ -750,7 +804,7 @@ pub fn run(args: &RunArgs) -> std::result::Result<String, CliError> {
                 match made {
                     Err(e) => outcome = Err(format!("cannot set up the integrator: {e}")),
                     Ok(mut inner) => {
-                        let mut integ = Counting { inner: inner.as_mut(), failed: 0, reverted: 0 };
+                        let mut integ = Counting { inner: inner.as_mut(), failed: 0, reverted: 0, log: Vec::new() };
                         let h = settings.time_step;
                         let mut driver = DriverOptions::new(settings.duration, h);
                         driver.max_halvings = settings.max_step_halvings.min(u32::MAX as usize) as u32;
@@ -786,6 +840,7 @@ pub fn run(args: &RunArgs) -> std::result::Result<String, CliError> {
                         });
                         let c = integ.counters();
                         totals.rejected = integ.failed + integ.reverted;
+                        totals.rejections = std::mem::take(&mut integ.log);
                         totals.newton_iterations = c.newton_iterations;
                         totals.factorizations = c.factorizations;
                         totals.factorize = Some(c.timing.factorize);
@@ -829,6 +884,7 @@ pub fn run(args: &RunArgs) -> std::result::Result<String, CliError> {
         "time_is_load_factor": static_run,
         "accepted_steps": totals.accepted,
         "rejected_steps": totals.rejected,
+        "rejections": totals.rejections,
         "newton_iterations": totals.newton_iterations,
         "evaluations": totals.evaluations,
         "factorizations": totals.factorizations,

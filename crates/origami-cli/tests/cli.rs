@@ -507,6 +507,10 @@ fn diverging_run_exits_1_and_keeps_its_output() {
     let accepted = s["accepted_steps"].as_u64().unwrap() as usize;
     assert!(accepted >= 1, "some good steps before the failure");
     assert!(s["rejected_steps"].as_u64().unwrap() >= 1);
+    // The rejected attempt is listed, and it is the failure itself (no halvings allowed).
+    let log = s["rejections"].as_array().unwrap();
+    assert_eq!(log.len() as u64, s["rejected_steps"].as_u64().unwrap());
+    assert!(reason.contains(log[0]["worst_dof_description"].as_str().unwrap()), "{reason} vs {}", log[0]);
     let (header, rows) = csv(&out.join("probes.csv"));
     assert_eq!(header.len(), 5);
     assert_eq!(rows.len(), accepted + 1, "initial state + every accepted step");

@@ -280,14 +280,30 @@ fn nearly_closed_actuated_fold() {
     assert!(last > 170f64.to_radians(), "final fold angle {} deg", last.to_degrees());
 }
 
-/// Case 3 — thin and stiff: thickness/width 1e-2, 1e-3, 1e-4 under the same payload.
+/// Largest |Δz_a − Δz_b| of the marker's drop over the output times both runs share.
+fn drop_difference(a: &Csv, b: &Csv) -> f64 {
+    let (ta, za, tb, zb) = (a.col("time"), a.col("marker.z"), b.col("time"), b.col("marker.z"));
+    let mut worst = 0.0f64;
+    for (t, z) in ta.iter().zip(&za) {
+        if let Some(j) = tb.iter().position(|s| (s - t).abs() <= 1e-12) {
+            worst = worst.max(((z - za[0]) - (zb[j] - zb[0])).abs());
+        }
+    }
+    worst
+}
+
+/// Case 3 — thin and stiff: thickness/width 1e-2, 1e-3, 1e-4 under the same payload, at the
+/// scene's step and span (`validation/stress/thin-stiff.toml`; the full run adds the 8×8 mesh).
+/// Newton converges at that step (no rejected step) on meshes 1×1, 2×2, 4×4 per facet; the 2×2
+/// payload history is within 1 % of the 4×4 one; the condition estimate grows with slenderness.
+/// (At 5× the step the 2 µm sheet on 4×4 needs halved steps where it wrinkles.)
 #[test]
 fn thin_and_stiff_sheets() {
     let dir = temp_dir("thin_stiff");
     let mut conds = Vec::new();
     for (i, thickness) in ["0.2 mm", "0.02 mm", "0.002 mm"].iter().enumerate() {
-        let mut marker = Vec::new();
-        for elements in ["[1, 1]", "[2, 2]"] {
+        let mut probes = Vec::new();
+        for elements in ["[1, 1]", "[2, 2]", "[4, 4]"] {
             let fold = Fold {
                 thickness,
                 length: "20 mm",
@@ -300,29 +316,28 @@ damping_per_node = "2e-5 N*mm*s/rad""#,
                 world: "",
                 loads: "",
                 integrator: r#"kind = "generalized-alpha""#,
-                step: "0.5 ms",
-                duration: "10 ms",
+                step: "0.1 ms",
+                duration: "20 ms",
             };
             let out = run_ok(&dir, &format!("t{i}-{}", &elements[1..2]), &fold.scene());
             let s = summary(&out);
             assert_eq!(s["status"], "completed", "{thickness} {elements}");
-            assert!(s["rejected_steps"].is_u64(), "rejected steps reported");
+            assert_eq!(s["rejected_steps"], 0, "{thickness} {elements}: {}", s["rejections"]);
+            assert_eq!(s["rejections"], serde_json::json!([]));
             let c = s["condition_estimate"].as_f64().expect("condition estimate");
             assert!(c.is_finite() && c > 1.0, "condition {c}");
-            eprintln!("thickness {thickness}, mesh {elements}: condition {c:e}, rejected {}", s["rejected_steps"]);
-            if elements == "[2, 2]" {
+            eprintln!("thickness {thickness}, mesh {elements}: condition {c:e}");
+            if elements == "[4, 4]" {
                 conds.push(c);
             }
-            let p = Csv::read(&out.join("probes.csv"));
-            let z = p.col("marker.z");
-            marker.push(z.last().unwrap() - z[0]);
+            probes.push(Csv::read(&out.join("probes.csv")));
         }
-        // Mesh convergence: the payload's drop on the two meshes agrees within 10 %.
-        let diff = (marker[1] - marker[0]).abs() / marker[1].abs();
-        eprintln!("thickness {thickness}: drop {marker:?}, mesh difference {diff:.3}");
-        assert!(marker[1] < 0.0 && diff < 0.10, "{thickness}: drop {marker:?}");
+        let z = probes[2].col("marker.z");
+        let range = z.iter().map(|v| (v - z[0]).abs()).fold(0.0, f64::max);
+        let diff = drop_difference(&probes[1], &probes[2]) / range;
+        eprintln!("thickness {thickness}: drop {range:e} m, 2×2 vs 4×4 {:.3} %", diff * 100.0);
+        assert!(range > 1e-4 && diff < 0.01, "{thickness}: 2×2 vs 4×4 {diff}");
     }
-    // The condition estimate grows with slenderness.
     assert!(conds.windows(2).all(|w| w[1] > w[0]), "condition estimates {conds:?}");
 }
 
@@ -525,6 +540,15 @@ fn bistable_fold_snaps_through_above_the_limit_load_only() {
     assert!(last < -15f64.to_radians(), "ends on the mirror side: {} deg", last.to_degrees());
     assert!((xl - mirror).abs() <= 0.1 * mirror, "crease x {xl} vs mirror {mirror}");
     assert!(s["rejected_steps"].as_u64().is_some_and(|r| r > 0), "the snap needs (and reports) retried steps");
+    // Each rejected attempt is listed with its time, step, reason and worst DOF.
+    let log = s["rejections"].as_array().expect("rejections listed");
+    assert_eq!(log.len() as u64, s["rejected_steps"].as_u64().unwrap().min(100));
+    for r in log {
+        let t = r["time"].as_f64().unwrap();
+        assert!((0.0..0.005).contains(&t) && r["step_size"].as_f64().unwrap() > 0.0, "{r}");
+        assert!(!r["reason"].as_str().unwrap().is_empty(), "{r}");
+        assert!(r["worst_dof_description"].as_str().unwrap().contains("node"), "{r}");
+    }
     assert!(s["energy_balance"]["max_growth"].as_f64().unwrap() <= 1e-2, "{}", s["energy_balance"]);
     assert!(s["energy_balance"]["warning"].is_null());
 

@@ -161,6 +161,7 @@ pub(crate) struct RawIntegrator {
     pub tolerance: V,
     pub max_iterations: V,
     pub max_step_halvings: V,
+    pub max_backtracks: V,
     pub adaptive: V,
     pub energy_conserving: V,
     pub energy_dissipation: V,

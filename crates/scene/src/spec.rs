@@ -336,6 +336,9 @@ pub struct IntegratorSettings {
     pub max_iterations: usize,
     /// How often a failed step may be halved.
     pub max_step_halvings: usize,
+    /// Residual backtracking halvings per Newton update (`None`: the solver's default; 0 turns
+    /// the line search off).
+    pub max_backtracks: Option<usize>,
 }
 
 /// Output settings (plain data for the CLI).
@@ -1080,7 +1083,7 @@ fn integrator(cx: &Cx, raw: &Spanned<RawIntegrator>) -> Result<IntegratorSetting
         cx.req("integrator.kind", &r.kind, line, "generalized-alpha | newmark | static")?,
         &["generalized-alpha", "newmark", "static"],
     )?;
-    let keys: [(&str, &V); 14] = [
+    let keys: [(&str, &V); 15] = [
         ("kind", &r.kind),
         ("rho_inf", &r.rho_inf),
         ("beta", &r.beta),
@@ -1092,11 +1095,12 @@ fn integrator(cx: &Cx, raw: &Spanned<RawIntegrator>) -> Result<IntegratorSetting
         ("tolerance", &r.tolerance),
         ("max_iterations", &r.max_iterations),
         ("max_step_halvings", &r.max_step_halvings),
+        ("max_backtracks", &r.max_backtracks),
         ("adaptive", &r.adaptive),
         ("energy_conserving", &r.energy_conserving),
         ("energy_dissipation", &r.energy_dissipation),
     ];
-    let common = ["kind", "newton", "tolerance", "max_iterations", "max_step_halvings"];
+    let common = ["kind", "newton", "tolerance", "max_iterations", "max_step_halvings", "max_backtracks"];
     let with = |extra: &[&'static str]| -> Vec<&str> { common.iter().chain(extra).copied().collect() };
     let dynamic = |cx: &Cx| -> Result<(f64, f64, bool)> {
         let dt = cx.positive(
@@ -1224,7 +1228,21 @@ fn integrator(cx: &Cx, raw: &Spanned<RawIntegrator>) -> Result<IntegratorSetting
         None => 8,
         Some(v) => cx.integer("integrator.max_step_halvings", cx.line(v), v.get_ref(), 0, 60)?,
     };
-    Ok(IntegratorSettings { kind, time_step, duration, adaptive, newton, tolerance, max_iterations, max_step_halvings })
+    let max_backtracks = match &r.max_backtracks {
+        None => None,
+        Some(v) => Some(cx.integer("integrator.max_backtracks", cx.line(v), v.get_ref(), 0, 60)?),
+    };
+    Ok(IntegratorSettings {
+        kind,
+        time_step,
+        duration,
+        adaptive,
+        newton,
+        tolerance,
+        max_iterations,
+        max_step_halvings,
+        max_backtracks,
+    })
 }
 
 /// Read and validate a scene from TOML text (see `docs/scene-format.md`).

@@ -104,6 +104,20 @@ proptest! {
     }
 
     #[test]
+    fn newton_limit_keys_never_panic(
+        key in prop::sample::select(vec!["max_iterations", "max_step_halvings", "max_backtracks", "load_steps"]),
+        value in prop_oneof![
+            Just("0".to_string()), Just("-1".to_string()), Just("61".to_string()), Just("1e3".to_string()),
+            Just("18446744073709551615".to_string()), Just("\"8\"".to_string()), Just("2.5".to_string()),
+            (0i64..100).prop_map(|v| v.to_string()), number(),
+        ],
+    ) {
+        let with = BASE.replacen("rho_inf = 0.8", &format!("rho_inf = 0.8\n{key} = {value}"), 1);
+        assert_ne!(with, BASE, "the base scene's integrator block changed: update this test");
+        check(&with);
+    }
+
+    #[test]
     fn mesh_counts_never_panic(value in counts()) {
         check(&set(BASE, "elements_per_facet", &value));
         check(&set(MIURA, "elements_per_facet", &value));

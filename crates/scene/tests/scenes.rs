@@ -184,6 +184,21 @@ fn energy_conserving_newmark_is_read() {
 }
 
 #[test]
+fn newton_backtracking_limit_is_read_and_checked() {
+    let built = build(&parse(&data("simple_fold.toml")).unwrap()).unwrap();
+    assert_eq!(built.settings.integrator.max_backtracks, None, "default: the solver's own");
+    for (text, expect) in [("0", Some(0)), ("12", Some(12))] {
+        let (src, _) = broken("rho_inf = 0.8", &format!("rho_inf = 0.8\nmax_backtracks = {text}"));
+        let built = build(&parse(&src).unwrap()).unwrap();
+        assert_eq!(built.settings.integrator.max_backtracks, expect);
+    }
+    for bad in ["61", "-1", "2.5", "\"8\""] {
+        let (src, line) = broken("rho_inf = 0.8", &format!("rho_inf = 0.8\nmax_backtracks = {bad}"));
+        expect_error(&src, "integrator.max_backtracks", line + 1);
+    }
+}
+
+#[test]
 fn huge_meshes_are_rejected_before_allocating() {
     let (src, line) = broken("elements_per_facet = [4, 4]", "elements_per_facet = [100000, 100000]");
     expect_error(&src, "pattern.elements_per_facet[0]", line);

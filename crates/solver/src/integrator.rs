@@ -87,6 +87,18 @@
 //!   iterations on the same factorization (default 8), when the step size changes, at the first
 //!   iteration of a retried step, and at the start.
 //!
+//! ## Residual backtracking
+//!
+//! When an update raises the scaled residual more than [`BACKTRACK_GROWTH`]-fold (10×) above that
+//! of the iterate it came from, or makes it non-finite, it is halved — `q_{n+1} = q_k + λ Δq_k`, λ = ½, ¼, … — and the state
+//! re-evaluated, at most [`NewtonOptions::max_backtracks`] times (default 8) per update; if no
+//! halving brings the residual under that bound, Newton goes on from the last one. Converging
+//! iterations — also those of modified Newton, whose residual may rise a little — are not
+//! touched; the cases it rescues are updates
+//! thrown far off by a nearly singular S, such as a 2 µm sheet (membrane/bending ratio 1e8) that
+//! wrinkles under its payload. Each halving costs one evaluation (with a tangent) and counts
+//! against `max_iterations`.
+//!
 //! ## Failure, rejection, retry
 //!
 //! A step fails ([`SolverError::StepFailed`]) on non-finite values, a singular iteration matrix,
@@ -327,6 +339,12 @@ impl NewtonStrategy {
     pub const MODIFIED: Self = Self::Modified { contraction_limit: 0.5, refresh_after: 8 };
 }
 
+/// Residual growth over one update that triggers backtracking ([`NewtonOptions::max_backtracks`]).
+/// Above 1 because a Newton iteration with an approximate tangent (modified Newton, the
+/// energy-conserving form's rank-one term) may raise the residual a little on its way to
+/// convergence; a jump by this factor means the update was thrown off.
+pub const BACKTRACK_GROWTH: f64 = 10.0;
+
 /// Newton options of the implicit integrators.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct NewtonOptions {
@@ -343,6 +361,12 @@ pub struct NewtonOptions {
     pub divergence_factor: f64,
     /// LU variant (default [`FactorizationKind::Auto`]).
     pub factorization: FactorizationKind,
+    /// Backtracking on the residual (default 8): when a Newton update raises the scaled residual
+    /// more than [`BACKTRACK_GROWTH`]-fold above the previous iterate's (or makes it non-finite),
+    /// the update is halved and the state
+    /// re-evaluated, up to this many times per update; 0 takes every full update. Each halving
+    /// costs one evaluation and counts against `max_iterations`.
+    pub max_backtracks: usize,
 }
 
 impl Default for NewtonOptions {
@@ -354,6 +378,7 @@ impl Default for NewtonOptions {
             residual_tolerance: 1e-10,
             divergence_factor: 1e6,
             factorization: FactorizationKind::Auto,
+            max_backtracks: 8,
         }
     }
 }
@@ -899,6 +924,8 @@ impl Core {
         let mut growth = 0usize;
         let mut first_residual = f64::NAN;
         let (mut residual, mut increment, mut worst) = (f64::NAN, f64::NAN, 0usize);
+        // Residual backtracking (`max_backtracks`): λ is the fraction of the last update applied.
+        let (mut prev_residual, mut lambda, mut backtracks) = (f64::INFINITY, 1.0f64, 0usize);
         let fail = |reason, iterations, residual, increment, worst| {
             StepError::Newton(Fail { reason, iterations, residual, increment, worst })
         };
@@ -956,9 +983,25 @@ impl Core {
                 }
             }
             stats.residuals.push(if finite { residual } else { f64::NAN });
+            if it > 1
+                && (!finite || residual > BACKTRACK_GROWTH * prev_residual)
+                && backtracks < self.options.max_backtracks
+            {
+                // Backtrack: q_{n+1} = q_k + λ Δq_k with λ halved (Δq_k is still in `dq`).
+                lambda *= 0.5;
+                backtracks += 1;
+                for i in 0..n {
+                    self.q1[i] -= lambda * self.dq[i];
+                }
+                if !full {
+                    refresh = true;
+                }
+                continue;
+            }
             if !finite {
                 return Err(fail(NewtonFailure::NonFinite, it, f64::NAN, increment, worst));
             }
+            prev_residual = residual;
             if it == 1 {
                 first_residual = residual.max(self.options.residual_tolerance);
             } else if residual > self.options.divergence_factor * first_residual {
@@ -1015,6 +1058,7 @@ impl Core {
                 return Err(fail(NewtonFailure::SingularMatrix, it, residual, increment, worst));
             }
             increment = 0.0;
+            (lambda, backtracks) = (1.0, 0);
             for i in 0..n {
                 self.q1[i] += self.dq[i];
                 increment = increment.max((self.dq[i] * self.layout.inv_scale[i]).abs());

@@ -830,3 +830,63 @@ fn generalized_alpha_creates_energy_on_a_stiff_nonlinear_pendulum_the_decaying_s
     println!("energy-decaying α = 0.1: energy growth {g:.3e} J");
     assert!(g <= 1e-9, "{g}");
 }
+
+/// A double-well oscillator whose iteration matrix nearly vanishes at the predictor: the full
+/// Newton update from there lands where the force is undefined (NaN beyond |q| = 1).
+fn double_well_with_a_hole() -> Chain {
+    let mut c = Chain::new(&[1.0], &[-0.99]);
+    c.k3 = vec![1.0];
+    c.nan_above = Some(1.0);
+    c
+}
+
+fn one_step(sys: &mut Chain, newton: NewtonOptions) -> (RunStats, Vec<f64>, f64) {
+    let mut int = Newmark::average_acceleration(sys, newton).unwrap();
+    int.initialize(sys, 0.0, &[0.01], &[0.0]).unwrap();
+    let mut history = Vec::new();
+    let run = simulate(
+        &mut int,
+        sys,
+        &DriverOptions::new(2.0, 2.0),
+        |r| {
+            history.extend_from_slice(r.stats.residuals.as_slice());
+            ControlFlow::Continue(())
+        },
+        |_| {},
+    )
+    .unwrap();
+    (run, history, int.position()[0])
+}
+
+#[test]
+fn residual_backtracking_recovers_a_thrown_off_update_without_rejecting_the_step() {
+    // S = 1/(βh²) + k + 3 k3 q² ≈ 0.013 at the predictor q ≈ 0.03: the update goes to q ≈ 1.57.
+    let (run, history, q) = one_step(&mut double_well_with_a_hole(), NewtonOptions::default());
+    println!("{run:?}\n{history:?}");
+    assert_eq!(run.rejected_steps, 0);
+    assert!(history.iter().any(|r| r.is_nan()), "the full update was evaluated and backtracked: {history:?}");
+    // The converged state solves the step: (q − q_base)/(βh²) + k q + k3 q³ = 0.
+    let base = 0.01 + 0.25 * 4.0 * (0.99 * 0.01 - 1e-6);
+    let r = (q - base) - 0.99 * q + q * q * q;
+    assert!(r.abs() < 1e-12 && q.abs() < 1.0, "q = {q}, residual {r}");
+    // Without backtracking the same update is non-finite and the driver has to halve the step.
+    let (plain, _, q_plain) =
+        one_step(&mut double_well_with_a_hole(), NewtonOptions { max_backtracks: 0, ..Default::default() });
+    println!("{plain:?}");
+    assert!(plain.rejected_steps >= 1, "{plain:?}");
+    assert!(q_plain.is_finite());
+}
+
+#[test]
+fn residual_backtracking_leaves_converging_iterations_alone() {
+    // On a smooth nonlinear chain Newton never raises its residual tenfold: bit-identical runs.
+    let run = |max_backtracks| {
+        let mut sys = nonlinear_chain(true);
+        let newton = NewtonOptions { max_backtracks, ..Default::default() };
+        let mut int = GeneralizedAlpha::new(&sys, 0.8, GeneralizedAlphaForm::ArnoldBruls, newton).unwrap();
+        int.initialize(&mut sys, 0.0, &Q0, &V0).unwrap();
+        let stats = run_to(&mut int, &mut sys, 2.0, 0.05);
+        (stats.newton_iterations, stats.evaluations, int.position().to_vec())
+    };
+    assert_eq!(run(8), run(0));
+}
