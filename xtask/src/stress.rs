@@ -328,7 +328,7 @@ fn nearly_closed(ctx: &mut Ctx, rows: &mut Vec<Row>) -> Result<(), String> {
 }
 
 /// Largest |Δ(a) − Δ(b)| of a probe column's change from its start, over the times both runs
-/// recorded (each run's own output times; a halved step adds rows the other run lacks).
+/// recorded (`a`'s output times that `b` has too, within 1e-9 s: the times are sums of steps).
 fn history_difference(a: &Out, b: &Out, column: &str) -> Result<f64, String> {
     let (ta, za) = (a.col("probes.csv", "time")?, a.col("probes.csv", column)?);
     let (tb, zb) = (b.col("probes.csv", "time")?, b.col("probes.csv", column)?);
@@ -336,10 +336,10 @@ fn history_difference(a: &Out, b: &Out, column: &str) -> Result<f64, String> {
     let mut worst = 0.0f64;
     let mut j = 0;
     for (t, z) in ta.iter().zip(&za) {
-        while j < tb.len() && tb[j] < t - 1e-12 {
+        while j < tb.len() && tb[j] < t - 1e-9 {
             j += 1;
         }
-        if j < tb.len() && (tb[j] - t).abs() <= 1e-12 {
+        if j < tb.len() && (tb[j] - t).abs() <= 1e-9 {
             worst = worst.max(((z - a0) - (zb[j] - b0)).abs());
         }
     }
@@ -430,7 +430,7 @@ fn thin_stiff(ctx: &mut Ctx, rows: &mut Vec<Row>) -> Result<(), String> {
 fn large_steps(ctx: &mut Ctx, rows: &mut Vec<Row>, file: &str, label: &str, case: &str) -> Result<(), String> {
     let base = scene(file)?;
     let dt = data::get(&base, "integrator.time_step").and_then(data::quantity).ok_or("no time_step")?;
-    let mut runs = Vec::new();
+    let mut runs: Vec<(f64, Out)> = Vec::new();
     for k in [1.0, 10.0, 100.0] {
         let mut s = base.clone();
         data::set_key(&mut s, "integrator.time_step", num(dt * k));
@@ -449,33 +449,39 @@ fn large_steps(ctx: &mut Ctx, rows: &mut Vec<Row>, file: &str, label: &str, case
             format!("{}; max growth {g:.2e} × scale", o.status()),
             o.wall,
         );
-        runs.push((k, o.col("probes.csv", "time")?, o.col("probes.csv", "marker.z")?));
+        runs.push((k, o));
     }
-    if runs.len() == 3 {
-        let coarse = runs[2].1.clone();
-        let (tr, zr) = (&runs[0].1, &runs[0].2);
-        let err = |i: usize| {
-            let (_, t, z) = &runs[i];
-            let mut e = 0.0f64;
-            for (ti, zi) in t.iter().zip(z) {
-                if coarse.iter().any(|c| (c - ti).abs() < 1e-9) {
-                    if let Some(j) = tr.iter().position(|s| (s - ti).abs() < 1e-9) {
-                        e = e.max((zi - zr[j]).abs());
-                    }
-                }
-            }
-            e
-        };
-        let (e10, e100) = (err(1), err(2));
-        row(
-            rows,
-            case,
-            "error vs 1× grows with the step",
-            e10 > 0.0 && e100 > e10,
-            format!("max marker z error: 10× {:.3e} mm, 100× {:.3e} mm", e10 * 1e3, e100 * 1e3),
-            0.0,
-        );
+    if runs.len() < 3 {
+        return Ok(());
     }
+    // Accuracy against a reference at a tenth of the step: generalized-α is second order
+    // (docs/solver.md: measured slopes 2.0), so from 1× to 10× the error should grow ~100-fold;
+    // at 100× (a few steps per fold period) it is past the asymptotic range and keeps growing.
+    let mut s = base.clone();
+    data::set_key(&mut s, "integrator.time_step", num(dt * 0.1));
+    let reference = ctx.run(&format!("{label}-0.1x-reference"), &s)?;
+    if !reference.completed() {
+        not_completed(rows, case, &reference);
+        return Ok(());
+    }
+    let mut errs = Vec::new();
+    for (_, o) in &runs {
+        errs.push(history_difference(o, &reference, "marker.z")?);
+    }
+    let order = (errs[1] / errs[0]).log10();
+    row(
+        rows,
+        case,
+        "error vs a 0.1× reference: second order from 1× to 10× (observed order 1.5 … 2.5), and larger still at 100×",
+        (1.5..=2.5).contains(&order) && errs[2] > errs[1],
+        format!(
+            "max marker z error: 1× {:.3e} mm, 10× {:.3e} mm, 100× {:.3e} mm; observed order {order:.2}",
+            errs[0] * 1e3,
+            errs[1] * 1e3,
+            errs[2] * 1e3
+        ),
+        reference.wall,
+    );
     Ok(())
 }
 

@@ -341,12 +341,14 @@ damping_per_node = "2e-5 N*mm*s/rad""#,
     assert!(conds.windows(2).all(|w| w[1] > w[0]), "condition estimates {conds:?}");
 }
 
-/// Case 4 — large steps: generalized-α at 1×, 10×, 100× the step: no blow-up, accuracy degrades.
+/// Case 4 — large steps: generalized-α at 1×, 10×, 100× the step: no blow-up; against a run at
+/// 0.1× the step the error grows with the order of the scheme from 1× to 10× (second order:
+/// ~100-fold) and further at 100×.
 #[test]
 fn large_steps_generalized_alpha() {
     let dir = temp_dir("large_steps");
     let mut runs = Vec::new();
-    for step in ["0.2 ms", "2 ms", "20 ms"] {
+    for step in ["0.02 ms", "0.2 ms", "2 ms", "20 ms"] {
         let fold = Fold {
             thickness: "0.127 mm",
             length: "40 mm",
@@ -374,23 +376,20 @@ damping_per_node = "2e-5 N*mm*s/rad""#,
         let p = Csv::read(&out.join("probes.csv"));
         runs.push((p.col("time"), p.col("marker.z")));
     }
-    // Error against the 1× run at the 100× run's times.
+    // Errors against the 0.1× run, at each run's own output times.
     let (t_ref, z_ref) = &runs[0];
-    let at = |t: f64| {
-        let i = t_ref.iter().position(|&s| (s - t).abs() < 1e-9).expect("common time");
-        z_ref[i]
-    };
     let err = |k: usize| {
         let (t, z) = &runs[k];
         t.iter()
             .zip(z)
-            .filter(|(t, _)| runs[2].0.iter().any(|s| (*s - **t).abs() < 1e-9))
-            .map(|(t, z)| (z - at(*t)).abs())
+            .filter_map(|(t, z)| t_ref.iter().position(|s| (s - t).abs() < 1e-9).map(|i| (z - z_ref[i]).abs()))
             .fold(0.0, f64::max)
     };
-    let (e10, e100) = (err(1), err(2));
-    eprintln!("large steps: error 10× {e10:e} m, 100× {e100:e} m");
-    assert!(e10 > 0.0 && e100 > e10, "accuracy degrades with the step: {e10:e}, {e100:e}");
+    let (e1, e10, e100) = (err(1), err(2), err(3));
+    let order = (e10 / e1).log10();
+    eprintln!("large steps: error 1× {e1:e} m, 10× {e10:e} m, 100× {e100:e} m; order {order:.2}");
+    assert!((1.5..=2.5).contains(&order), "second order from 1× to 10×: {e1:e}, {e10:e} (order {order})");
+    assert!(e100 > e10, "accuracy degrades further at 100×: {e10:e}, {e100:e}");
 }
 
 fn pendulum(integrator: &str, step: &str, duration: &str) -> String {
