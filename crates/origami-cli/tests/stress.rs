@@ -280,12 +280,12 @@ fn nearly_closed_actuated_fold() {
     assert!(last > 170f64.to_radians(), "final fold angle {} deg", last.to_degrees());
 }
 
-/// Largest |Δz_a − Δz_b| of the marker's drop over the output times both runs share.
-fn drop_difference(a: &Csv, b: &Csv) -> f64 {
-    let (ta, za, tb, zb) = (a.col("time"), a.col("marker.z"), b.col("time"), b.col("marker.z"));
+/// Largest |Δz_a − Δz_b| of two histories' changes from their first value, over the times of
+/// `a` that `b` has too (within 1e-9 s: the times are sums of steps).
+fn history_difference((ta, za): (&[f64], &[f64]), (tb, zb): (&[f64], &[f64])) -> f64 {
     let mut worst = 0.0f64;
-    for (t, z) in ta.iter().zip(&za) {
-        if let Some(j) = tb.iter().position(|s| (s - t).abs() <= 1e-12) {
+    for (t, z) in ta.iter().zip(za) {
+        if let Some(j) = tb.iter().position(|s| (s - t).abs() <= 1e-9) {
             worst = worst.max(((z - za[0]) - (zb[j] - zb[0])).abs());
         }
     }
@@ -334,7 +334,8 @@ damping_per_node = "2e-5 N*mm*s/rad""#,
         }
         let z = probes[2].col("marker.z");
         let range = z.iter().map(|v| (v - z[0]).abs()).fold(0.0, f64::max);
-        let diff = drop_difference(&probes[1], &probes[2]) / range;
+        let (t2, z2, t4) = (probes[1].col("time"), probes[1].col("marker.z"), probes[2].col("time"));
+        let diff = history_difference((&t2, &z2), (&t4, &z)) / range;
         eprintln!("thickness {thickness}: drop {range:e} m, 2×2 vs 4×4 {:.3} %", diff * 100.0);
         assert!(range > 1e-4 && diff < 0.01, "{thickness}: 2×2 vs 4×4 {diff}");
     }
@@ -376,15 +377,9 @@ damping_per_node = "2e-5 N*mm*s/rad""#,
         let p = Csv::read(&out.join("probes.csv"));
         runs.push((p.col("time"), p.col("marker.z")));
     }
-    // Errors against the 0.1× run, at each run's own output times.
+    // Errors against the 0.1× run (same start), at each run's own output times.
     let (t_ref, z_ref) = &runs[0];
-    let err = |k: usize| {
-        let (t, z) = &runs[k];
-        t.iter()
-            .zip(z)
-            .filter_map(|(t, z)| t_ref.iter().position(|s| (s - t).abs() < 1e-9).map(|i| (z - z_ref[i]).abs()))
-            .fold(0.0, f64::max)
-    };
+    let err = |k: usize| history_difference((&runs[k].0, &runs[k].1), (t_ref, z_ref));
     let (e1, e10, e100) = (err(1), err(2), err(3));
     let order = (e10 / e1).log10();
     eprintln!("large steps: error 1× {e1:e} m, 10× {e10:e} m, 100× {e100:e} m; order {order:.2}");
