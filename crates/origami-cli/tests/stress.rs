@@ -344,7 +344,8 @@ damping_per_node = "2e-5 N*mm*s/rad""#,
 
 /// Case 4 — large steps: generalized-α at 1×, 10×, 100× the step: no blow-up; against a run at
 /// 0.1× the step the error grows with the order of the scheme from 1× to 10× (second order:
-/// ~100-fold) and further at 100×.
+/// ~100-fold; measured order 1.64 here with ρ∞ = 0 on 1 × 1 elements, 1.87 and 1.99 in the full
+/// runs; a first-order scheme would give ~1) and further at 100×.
 #[test]
 fn large_steps_generalized_alpha() {
     let dir = temp_dir("large_steps");
