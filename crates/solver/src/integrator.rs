@@ -93,11 +93,13 @@
 //! of the iterate it came from, or makes it non-finite, it is halved — `q_{n+1} = q_k + λ Δq_k`, λ = ½, ¼, … — and the state
 //! re-evaluated, at most [`NewtonOptions::max_backtracks`] times (default 8) per update; if no
 //! halving brings the residual under that bound, Newton goes on from the last one. Converging
-//! iterations — also those of modified Newton, whose residual may rise a little — are not
-//! touched; the cases it rescues are updates
+//! iterations are not touched; the cases it rescues are updates
 //! thrown far off by a nearly singular S, such as a 2 µm sheet (membrane/bending ratio 1e8) that
 //! wrinkles under its payload. Each halving costs one evaluation (with a tangent) and counts
-//! against `max_iterations`.
+//! against `max_iterations`. Full Newton only: modified Newton answers a thrown-off update with a
+//! fresh tangent (its contraction test), which is what a stale factorization needs — on the
+//! undamped energy-conserving soft pendulum, backtracking its updates cost 18 % more evaluations
+//! and 40 % more wall time for the same rejected steps.
 //!
 //! ## Failure, rejection, retry
 //!
@@ -340,9 +342,9 @@ impl NewtonStrategy {
 }
 
 /// Residual growth over one update that triggers backtracking ([`NewtonOptions::max_backtracks`]).
-/// Above 1 because a Newton iteration with an approximate tangent (modified Newton, the
-/// energy-conserving form's rank-one term) may raise the residual a little on its way to
-/// convergence; a jump by this factor means the update was thrown off.
+/// Above 1 because a Newton iteration whose tangent is not exact (the energy-conserving form's
+/// rank-one term) may raise the residual a little on its way to convergence; a jump by this factor
+/// means the update was thrown off.
 pub const BACKTRACK_GROWTH: f64 = 10.0;
 
 /// Newton options of the implicit integrators.
@@ -363,9 +365,9 @@ pub struct NewtonOptions {
     pub factorization: FactorizationKind,
     /// Backtracking on the residual (default 8): when a Newton update raises the scaled residual
     /// more than [`BACKTRACK_GROWTH`]-fold above the previous iterate's (or makes it non-finite),
-    /// the update is halved and the state
-    /// re-evaluated, up to this many times per update; 0 takes every full update. Each halving
-    /// costs one evaluation and counts against `max_iterations`.
+    /// the update is halved and the state re-evaluated, up to this many times per update; 0 takes
+    /// every full update. Each halving costs one evaluation and counts against `max_iterations`.
+    /// Applies to [`NewtonStrategy::Full`]; modified Newton refreshes its tangent instead.
     pub max_backtracks: usize,
 }
 
@@ -983,7 +985,8 @@ impl Core {
                 }
             }
             stats.residuals.push(if finite { residual } else { f64::NAN });
-            if it > 1
+            if full
+                && it > 1
                 && (!finite || residual > BACKTRACK_GROWTH * prev_residual)
                 && backtracks < self.options.max_backtracks
             {
@@ -992,9 +995,6 @@ impl Core {
                 backtracks += 1;
                 for i in 0..n {
                     self.q1[i] -= lambda * self.dq[i];
-                }
-                if !full {
-                    refresh = true;
                 }
                 continue;
             }

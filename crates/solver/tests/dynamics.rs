@@ -880,13 +880,30 @@ fn residual_backtracking_recovers_a_thrown_off_update_without_rejecting_the_step
 #[test]
 fn residual_backtracking_leaves_converging_iterations_alone() {
     // On a smooth nonlinear chain Newton never raises its residual tenfold: bit-identical runs.
-    let run = |max_backtracks| {
+    let run = |max_backtracks, strategy| {
         let mut sys = nonlinear_chain(true);
-        let newton = NewtonOptions { max_backtracks, ..Default::default() };
+        let newton = NewtonOptions { max_backtracks, strategy, ..Default::default() };
         let mut int = GeneralizedAlpha::new(&sys, 0.8, GeneralizedAlphaForm::ArnoldBruls, newton).unwrap();
         int.initialize(&mut sys, 0.0, &Q0, &V0).unwrap();
         let stats = run_to(&mut int, &mut sys, 2.0, 0.05);
         (stats.newton_iterations, stats.evaluations, int.position().to_vec())
     };
-    assert_eq!(run(8), run(0));
+    assert_eq!(run(8, NewtonStrategy::Full), run(0, NewtonStrategy::Full));
+    assert_eq!(run(8, NewtonStrategy::MODIFIED), run(0, NewtonStrategy::MODIFIED));
+}
+
+#[test]
+fn modified_newton_refreshes_its_tangent_instead_of_backtracking() {
+    // The double well with a hole: a held factorization that throws the update into the NaN
+    // region is answered by a retry (fresh tangent at the halved step), not by backtracking, so
+    // the option changes nothing for modified Newton.
+    let modified =
+        |max_backtracks| NewtonOptions { max_backtracks, strategy: NewtonStrategy::MODIFIED, ..Default::default() };
+    let (a, _, qa) = one_step(&mut double_well_with_a_hole(), modified(8));
+    let (b, _, qb) = one_step(&mut double_well_with_a_hole(), modified(0));
+    assert_eq!(
+        (a.newton_iterations, a.evaluations, a.rejected_steps),
+        (b.newton_iterations, b.evaluations, b.rejected_steps)
+    );
+    assert_eq!(qa, qb);
 }
