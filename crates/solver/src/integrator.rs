@@ -89,13 +89,13 @@
 //!
 //! ## Residual backtracking
 //!
-//! When an update raises the scaled residual more than [`BACKTRACK_GROWTH`]-fold (10×) above that
-//! of the iterate it came from, or makes it non-finite, it is halved — `q_{n+1} = q_k + λ Δq_k`, λ = ½, ¼, … — and the state
-//! re-evaluated, at most [`NewtonOptions::max_backtracks`] times (default 8) per update; if no
-//! halving brings the residual under that bound, Newton goes on from the last one. Converging
-//! iterations are not touched; the cases it rescues are updates
-//! thrown far off by a nearly singular S, such as a 2 µm sheet (membrane/bending ratio 1e8) that
-//! wrinkles under its payload. Each halving costs one evaluation (with a tangent) and counts
+//! When an update raises the scaled residual more than [`BACKTRACK_GROWTH`]-fold (10×) above
+//! that of the iterate it came from, or makes it non-finite, it is halved —
+//! `q_{n+1} = q_k + λ Δq_k`, λ = ½, ¼, … — and the state re-evaluated, at most
+//! [`NewtonOptions::max_backtracks`] times (default 8) per update; if no halving brings the
+//! residual under that bound, Newton goes on from the last one. Converging iterations are not
+//! touched; the cases it rescues are updates thrown far off by a nearly singular S, such as a
+//! 2 µm sheet (membrane/bending ratio 1e8) that wrinkles under its payload. Each halving costs one evaluation (with a tangent) and counts
 //! against `max_iterations`. Full Newton only: modified Newton answers a thrown-off update with a
 //! fresh tangent (its contraction test), which is what a stale factorization needs — on the
 //! undamped energy-conserving soft pendulum, backtracking its updates cost 18 % more evaluations
