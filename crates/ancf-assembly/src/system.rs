@@ -2,7 +2,7 @@
 //! evaluation of generalized force and tangents.
 
 use crate::connector::{ConnectorEnergy, ConnectorOutput};
-use crate::dof::GvecKind;
+use crate::dof::{GvecKind, SlotRef};
 use crate::model::{FixedValue, Model};
 use crate::AssemblyError;
 use ancf_element::{ElasticEnergy, Vec3};
@@ -58,6 +58,43 @@ pub struct Output<'a> {
     pub stiffness: Option<&'a mut [f64]>,
     /// `C = −∂Q/∂q̇` values on the pattern, if wanted (overwritten).
     pub damping: Option<&'a mut [f64]>,
+}
+
+/// Runs `work` on every element, `locals.len()` elements at a time — in parallel with rayon when
+/// `parallel` and the chunk holds at least `PARALLEL_MIN` of them — and after each chunk calls
+/// `scatter(local, element index)` serially in element order, so parallel and serial results are
+/// bitwise identical.
+fn for_each_element_chunk<W, S>(
+    elements: &[crate::ModelElement],
+    locals: &mut [Local],
+    parallel: bool,
+    work: W,
+    mut scatter: S,
+) where
+    W: Fn((&mut Local, &crate::ModelElement)) + Sync + Send,
+    S: FnMut(&Local, usize),
+{
+    for start in (0..elements.len()).step_by(locals.len()) {
+        let end = (start + locals.len()).min(elements.len());
+        if parallel && end - start >= PARALLEL_MIN {
+            locals[..end - start].par_iter_mut().zip(elements[start..end].par_iter()).for_each(&work);
+        } else {
+            locals[..end - start].iter_mut().zip(elements[start..end].iter()).for_each(&work);
+        }
+        for (local, ei) in locals.iter().zip(start..end) {
+            scatter(local, ei);
+        }
+    }
+}
+
+/// `force[rows[i]] += sign · coeff_i · f_i` over the 3 × `slots.len()` local components (rows
+/// `NONE` are fixed DOF).
+fn scatter_force(force: &mut [f64], rows: &[u32], slots: &[SlotRef], f: &[Vec3], sign: f64) {
+    for i in 0..3 * slots.len() {
+        if rows[i] != NONE {
+            force[rows[i] as usize] += sign * slots[i / 3].coeff * f[i / 3][i % 3];
+        }
+    }
 }
 
 /// Energy of the current state, split by component (design note §7.1 energy balance).
@@ -449,47 +486,34 @@ impl System {
         let (full_q, full_v) = (&*full_q, &*full_v);
         // Elements: ∂U/∂e computed in parallel, scattered serially in element order.
         let elements = &self.model.elements;
-        for start in (0..elements.len()).step_by(locals.len()) {
-            let end = (start + locals.len()).min(elements.len());
-            let work = |(local, el): (&mut Local, &crate::ModelElement)| {
-                let n = el.slots.len();
-                for (k, s) in el.slots.iter().enumerate() {
-                    local.e[k] = s.coeff * full_q[s.gvec];
-                }
-                if want_k {
-                    el.element.internal_force_and_tangent(&local.e[..n], &mut local.f[..n], &mut local.k[..9 * n * n]);
-                } else {
-                    el.element.internal_force(&local.e[..n], &mut local.f[..n]);
-                }
-            };
-            if *parallel && end - start >= PARALLEL_MIN {
-                locals[..end - start].par_iter_mut().zip(elements[start..end].par_iter()).for_each(work);
-            } else {
-                locals[..end - start].iter_mut().zip(elements[start..end].iter()).for_each(work);
+        let work = |(local, el): (&mut Local, &crate::ModelElement)| {
+            let n = el.slots.len();
+            for (k, s) in el.slots.iter().enumerate() {
+                local.e[k] = s.coeff * full_q[s.gvec];
             }
-            for (local, ei) in locals.iter().zip(start..end) {
-                let el = &elements[ei];
-                let n3 = 3 * el.slots.len();
-                let rows = &self.element_rows[ei];
+            if want_k {
+                el.element.internal_force_and_tangent(&local.e[..n], &mut local.f[..n], &mut local.k[..9 * n * n]);
+            } else {
+                el.element.internal_force(&local.e[..n], &mut local.f[..n]);
+            }
+        };
+        for_each_element_chunk(elements, locals, *parallel, work, |local, ei| {
+            let el = &elements[ei];
+            let n3 = 3 * el.slots.len();
+            scatter_force(force, &self.element_rows[ei], &el.slots, &local.f, -1.0);
+            if let Some(kv) = stiffness.as_deref_mut() {
+                let sc = &self.element_scatter[ei];
                 for i in 0..n3 {
-                    if rows[i] != NONE {
-                        force[rows[i] as usize] -= el.slots[i / 3].coeff * local.f[i / 3][i % 3];
-                    }
-                }
-                if let Some(kv) = stiffness.as_deref_mut() {
-                    let sc = &self.element_scatter[ei];
-                    for i in 0..n3 {
-                        let ci = el.slots[i / 3].coeff;
-                        for j in 0..n3 {
-                            let idx = sc[i * n3 + j];
-                            if idx != NONE {
-                                kv[idx as usize] += ci * el.slots[j / 3].coeff * local.k[i * n3 + j];
-                            }
+                    let ci = el.slots[i / 3].coeff;
+                    for j in 0..n3 {
+                        let idx = sc[i * n3 + j];
+                        if idx != NONE {
+                            kv[idx as usize] += ci * el.slots[j / 3].coeff * local.k[i * n3 + j];
                         }
                     }
                 }
             }
-        }
+        });
         // Connectors: Q directly (serial: they are cheap next to the plates).
         let local = &mut locals[0];
         for (ci, con) in self.model.connectors.iter().enumerate() {
@@ -509,13 +533,8 @@ impl System {
                 time: t,
                 message: e.0,
             })?;
-            let rows = &self.connector_rows[ci];
+            scatter_force(force, &self.connector_rows[ci], slots, &local.f, 1.0);
             let n3 = 3 * n;
-            for i in 0..n3 {
-                if rows[i] != NONE {
-                    force[rows[i] as usize] += slots[i / 3].coeff * local.f[i / 3][i % 3];
-                }
-            }
             let sc = &self.connector_scatter[ci];
             for (values, src) in [(stiffness.as_deref_mut(), &local.k), (damping.as_deref_mut(), &local.c)] {
                 let Some(values) = values else { continue };
@@ -579,32 +598,18 @@ impl System {
         let Workspace { q: full_q, locals, parallel, .. } = ws;
         let full_q = &*full_q;
         let elements = &self.model.elements;
-        for start in (0..elements.len()).step_by(locals.len()) {
-            let end = (start + locals.len()).min(elements.len());
-            let work = |(local, el): (&mut Local, &crate::ModelElement)| {
-                let n = el.slots.len();
-                for (k, s) in el.slots.iter().enumerate() {
-                    local.e[k] = s.coeff * full_q[s.gvec];
-                }
-                local.energy = el.element.energy(&local.e[..n]);
-                el.element.internal_force(&local.e[..n], &mut local.f[..n]);
-            };
-            if *parallel && end - start >= PARALLEL_MIN {
-                locals[..end - start].par_iter_mut().zip(elements[start..end].par_iter()).for_each(work);
-            } else {
-                locals[..end - start].iter_mut().zip(elements[start..end].iter()).for_each(work);
+        let work = |(local, el): (&mut Local, &crate::ModelElement)| {
+            let n = el.slots.len();
+            for (k, s) in el.slots.iter().enumerate() {
+                local.e[k] = s.coeff * full_q[s.gvec];
             }
-            for (local, ei) in locals.iter().zip(start..end) {
-                let el = &elements[ei];
-                potential += local.energy.membrane + local.energy.bending;
-                let rows = &self.element_rows[ei];
-                for i in 0..3 * el.slots.len() {
-                    if rows[i] != NONE {
-                        force[rows[i] as usize] -= el.slots[i / 3].coeff * local.f[i / 3][i % 3];
-                    }
-                }
-            }
-        }
+            local.energy = el.element.energy(&local.e[..n]);
+            el.element.internal_force(&local.e[..n], &mut local.f[..n]);
+        };
+        for_each_element_chunk(elements, locals, *parallel, work, |local, ei| {
+            potential += local.energy.membrane + local.energy.bending;
+            scatter_force(force, &self.element_rows[ei], &elements[ei].slots, &local.f, -1.0);
+        });
         let local = &mut locals[0];
         for (ci, con) in self.model.connectors.iter().enumerate() {
             let slots = con.slots();
@@ -617,12 +622,7 @@ impl System {
                 .map_err(|e| AssemblyError::ConnectorPotential { connector: ci, message: e.0 })?
                 .ok_or_else(|| AssemblyError::NoPotential(format!("connector {ci} does not provide its potential")))?;
             potential += v;
-            let rows = &self.connector_rows[ci];
-            for i in 0..3 * n {
-                if rows[i] != NONE {
-                    force[rows[i] as usize] += slots[i / 3].coeff * local.f[i / 3][i % 3];
-                }
-            }
+            scatter_force(force, &self.connector_rows[ci], slots, &local.f, 1.0);
         }
         if self.model.gravity.is_some() {
             for (f, g) in force.iter_mut().zip(&self.gravity_free) {
