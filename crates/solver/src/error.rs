@@ -97,6 +97,10 @@ pub enum SolverError {
     /// out of memory).
     #[error("sparse LU factorization failed: {0}")]
     Factorization(String),
+    /// A Cholesky factorization met a non-positive pivot: the matrix is not positive definite
+    /// (the iteration solver then falls back to LU for that factorization).
+    #[error("matrix is not positive definite: {0}")]
+    NotPositiveDefinite(String),
     /// A solve with the current factorization produced non-finite values (numerically singular
     /// matrix).
     #[error("singular matrix: the LU solve produced non-finite values")]

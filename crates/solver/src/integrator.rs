@@ -78,14 +78,24 @@
 //! would make a 1e-10 tolerance unreachable. With modified Newton `S_ii` is that of the held
 //! factorization.
 //!
+//! No tangent is formed only to confirm convergence: when a fresh-tangent update predicts that
+//! the next one is below the increment tolerance (`‖Δq_i‖ · ‖Δq_i‖/‖Δq_{i−1}‖ ≤ tol`, which
+//! overestimates a superlinear iteration's next increment), the next iteration evaluates the
+//! residual only and solves with the held factorization. If that iteration does not converge,
+//! the one after it takes a fresh tangent again.
+//!
 //! ## Newton strategies
 //!
 //! * [`NewtonStrategy::Full`]: tangent evaluation and factorization of S at every iteration.
 //! * [`NewtonStrategy::Modified`]: the factorization is kept across iterations and steps and
 //!   refreshed (tangent evaluation + factorization) when the contraction rate
 //!   `‖Δq_i‖/‖Δq_{i−1}‖` exceeds `contraction_limit` (default 0.5), after `refresh_after`
-//!   iterations on the same factorization (default 8), when the step size changes, at the first
-//!   iteration of a retried step, and at the start.
+//!   iterations on the same factorization (default 8), when the observed contraction rate
+//!   predicts that the remaining iterations on this factorization will not reach the tolerance
+//!   (`ln(tol/‖Δq_i‖)/ln(ratio)` beyond the budget), when the step size changes, at the first
+//!   iteration of a retried step, and at the start. When modified Newton stalls (iteration limit
+//!   or divergence), the attempt is repeated with full Newton before the driver halves the step
+//!   ([`Counters::full_newton_fallbacks`]).
 //!
 //! ## Residual backtracking
 //!
@@ -125,7 +135,8 @@
 use std::ops::ControlFlow;
 use std::time::{Duration, Instant};
 
-use crate::linear::{iteration_matrix, FactorizationKind, IterationCoefficients, SparseLu};
+use crate::iteration_solver::{FactorizationMethod, IterationSolver};
+use crate::linear::{iteration_matrix, FactorizationKind, IterationCoefficients};
 use crate::{csc_matvec, Evaluation, NewtonFailure, Request, SecondOrderSystem, SolverError, SystemLayout};
 
 /// Number of residual norms kept per step in [`StepStats::residuals`].
@@ -223,6 +234,9 @@ pub struct Counters {
     pub factorizations: usize,
     /// Linear solves.
     pub solves: usize,
+    /// Step attempts on which modified Newton stalled (iteration limit or divergence) and full
+    /// Newton was tried instead.
+    pub full_newton_fallbacks: usize,
     /// Time split.
     pub timing: Timing,
 }
@@ -361,7 +375,11 @@ pub struct NewtonOptions {
     /// Reject the attempt when the scaled residual exceeds this factor times the first residual
     /// of the attempt (default 1e6).
     pub divergence_factor: f64,
-    /// LU variant (default [`FactorizationKind::Auto`]).
+    /// Factorization of the iteration matrix (default [`FactorizationMethod::Cholesky`]: LLᵀ of
+    /// the symmetric part, LU where it is not positive definite).
+    pub method: FactorizationMethod,
+    /// LU variant for [`FactorizationMethod::Lu`] and the fallback (default
+    /// [`FactorizationKind::Auto`]).
     pub factorization: FactorizationKind,
     /// Backtracking on the residual (default 8): when a Newton update raises the scaled residual
     /// more than [`BACKTRACK_GROWTH`]-fold above the previous iterate's (or makes it non-finite),
@@ -379,6 +397,7 @@ impl Default for NewtonOptions {
             increment_tolerance: 1e-10,
             residual_tolerance: 1e-10,
             divergence_factor: 1e6,
+            method: FactorizationMethod::Cholesky,
             factorization: FactorizationKind::Auto,
             max_backtracks: 8,
         }
@@ -491,7 +510,7 @@ struct Core {
     scheme: Scheme,
     options: NewtonOptions,
     layout: SystemLayout,
-    lu: SparseLu,
+    lu: IterationSolver,
     s_values: Vec<f64>,
     eval: Evaluation,
     initialized: bool,
@@ -571,7 +590,7 @@ impl Core {
         options.validate()?;
         let layout = SystemLayout::new(system, true)?;
         let (n, nnz) = (layout.dof, layout.nnz);
-        let lu = SparseLu::with_kind(n, system.pattern(), options.factorization)?;
+        let lu = IterationSolver::new(n, system.pattern(), options.method, options.factorization)?;
         let z = || vec![0.0; n];
         Ok(Self {
             scheme,
@@ -769,7 +788,16 @@ impl Core {
         if self.mean.as_ref().is_some_and(|m| !m.ready) {
             self.mean_start(system, self.t, &mut stats, true)?;
         }
-        match self.newton(system, h, &mut stats) {
+        let mut result = self.newton(system, h, &mut stats, self.options.strategy);
+        if let (NewtonStrategy::Modified { .. }, Err(StepError::Newton(f))) = (self.options.strategy, &result) {
+            if matches!(f.reason, NewtonFailure::MaxIterations | NewtonFailure::Diverged) {
+                // Modified Newton stalled: retry the attempt with a fresh tangent every iteration.
+                self.counters.full_newton_fallbacks += 1;
+                self.factor_h = None;
+                result = self.newton(system, h, &mut stats, NewtonStrategy::Full);
+            }
+        }
+        match result {
             Ok(()) => {
                 let c = (self.scheme.beta - 1.0 / 6.0) * h * h;
                 let mut err = 0.0f64;
@@ -897,7 +925,13 @@ impl Core {
         }
     }
 
-    fn newton(&mut self, system: &mut dyn SecondOrderSystem, h: f64, stats: &mut StepStats) -> Result<(), StepError> {
+    fn newton(
+        &mut self,
+        system: &mut dyn SecondOrderSystem,
+        h: f64,
+        stats: &mut StepStats,
+        strategy: NewtonStrategy,
+    ) -> Result<(), StepError> {
         let n = self.layout.dof;
         let Scheme { beta, gamma, c, alpha_e, separate_acc, mean_value, dissipation } = self.scheme;
         let coeffs = if mean_value {
@@ -912,7 +946,7 @@ impl Core {
             }
         };
         let t_eval = if mean_value { self.t + h } else { self.t + (1.0 - alpha_e) * h };
-        let (full, contraction_limit, refresh_after) = match self.options.strategy {
+        let (full, contraction_limit, refresh_after) = match strategy {
             NewtonStrategy::Full => (true, 1.0, 1),
             NewtonStrategy::Modified { contraction_limit, refresh_after } => (false, contraction_limit, refresh_after),
         };
@@ -921,6 +955,12 @@ impl Core {
             self.q1[i] = self.q[i] + h * self.v[i] + 0.5 * h * h * self.a[i];
         }
         let mut refresh = self.factor_h != Some(h);
+        // Set when the last fresh-tangent update predicts convergence within the next update:
+        // that iteration then reuses the held factorization instead of forming and factorizing
+        // a tangent only to confirm convergence.
+        let mut predicted_converged = false;
+        // The previous iteration's increment (`prev_increment` restarts at each factorization).
+        let mut last_increment = f64::INFINITY;
         let mut iters_on_factor = 0usize;
         let mut prev_increment = f64::INFINITY;
         let mut growth = 0usize;
@@ -942,7 +982,7 @@ impl Core {
             } else {
                 Which::Trial
             };
-            let tangent = full || refresh;
+            let tangent = (full || refresh) && !(predicted_converged && self.lu.is_factored());
             self.evaluate(system, which, t_eval, tangent, stats).map_err(StepError::Other)?;
             // R = M w − Q.
             for i in 0..n {
@@ -1081,6 +1121,12 @@ impl Core {
             }
             iters_on_factor += 1;
             let ratio = increment / prev_increment;
+            // Linear extrapolation of the contraction overestimates the next increment of a
+            // superlinearly converging iteration, so the prediction errs on the safe side.
+            let observed = increment / last_increment;
+            predicted_converged =
+                tangent && it > 1 && observed < 1.0 && increment * observed <= self.options.increment_tolerance;
+            last_increment = increment;
             if full {
                 if ratio > 1.0 {
                     growth += 1;
@@ -1090,12 +1136,30 @@ impl Core {
                 } else {
                     growth = 0;
                 }
-            } else if ratio > contraction_limit || iters_on_factor >= refresh_after {
+            } else if ratio > contraction_limit
+                || iters_on_factor >= refresh_after
+                || iterations_to_converge(increment, ratio, self.options.increment_tolerance)
+                    > (refresh_after - iters_on_factor) as f64
+            {
                 refresh = true;
             }
             prev_increment = increment;
         }
         Err(fail(NewtonFailure::MaxIterations, self.options.max_iterations, residual, increment, worst))
+    }
+}
+
+/// Iterations a linearly contracting iteration (`‖Δq_{i+1}‖ = ratio ‖Δq_i‖`) needs from
+/// `increment` to reach `tolerance`; infinite when it does not contract.
+fn iterations_to_converge(increment: f64, ratio: f64, tolerance: f64) -> f64 {
+    if increment <= tolerance {
+        0.0
+    } else if ratio.is_finite() && ratio > 0.0 && ratio < 1.0 {
+        (tolerance / increment).ln() / ratio.ln()
+    } else if ratio == 0.0 {
+        1.0
+    } else {
+        f64::INFINITY
     }
 }
 
@@ -1176,7 +1240,7 @@ macro_rules! delegate_integrator {
         impl $t {
             /// The linear solver (factorization counts, condition estimate of the last
             /// factorized iteration matrix).
-            pub fn linear_solver(&mut self) -> &mut SparseLu {
+            pub fn linear_solver(&mut self) -> &mut IterationSolver {
                 &mut self.core.lu
             }
             /// Newton options in use.

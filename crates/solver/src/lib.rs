@@ -16,6 +16,9 @@
 //! * [`linear`] — the sparse LU wrapper over faer: symbolic analysis once per pattern, numeric
 //!   factorizations many times, in-place solves into preallocated scratch, the iteration matrix
 //!   `S = m·M + d·C + k·K` on the shared pattern, and a 1-norm condition estimate.
+//! * [`cholesky`] — sparse supernodal LLᵀ (AMD ordering) of the symmetrised iteration matrix.
+//! * [`iteration_solver`] — the solver the Newton iterations use: Cholesky first, LU for any
+//!   factorization whose matrix is not positive definite, with counts of each path.
 //! * [`integrator`] — the [`Integrator`](integrator::Integrator) trait, the Newmark family
 //!   ([`Newmark`](integrator::Newmark), design note §7.2, with an energy-conserving mean-value
 //!   form for nonlinear undamped energy checks) and generalized-α
@@ -31,7 +34,9 @@
 //! Errors are typed ([`SolverError`]); invalid input returns an error, never a panic.
 #![warn(missing_docs)]
 
+pub mod cholesky;
 pub mod integrator;
+pub mod iteration_solver;
 pub mod linear;
 pub mod statics;
 

@@ -1,6 +1,6 @@
-//! Sparse linear algebra: the LU wrapper over faer and the iteration matrix.
+//! Sparse linear algebra: the LU wrapper over faer, the iteration matrix, the condition estimate.
 //!
-//! # Why LU
+//! # LU beside Cholesky
 //!
 //! Every implicit scheme in this crate solves with the iteration matrix
 //!
@@ -11,14 +11,12 @@
 //! on the pattern shared by M, K and C. S is symmetric except for the TSDA rate-stiffness terms
 //! (∂Q_tsda/∂q contains the angular-velocity-dependent part of the damper moment) and
 //! follower-moment terms, and near snap-through or under compressive membrane stress K — and
-//! hence S at large h, or the static tangent — may be **indefinite**. A Cholesky (LLᵀ) factorization
-//! would fail there and an LDLᵀ without pivoting is unstable; sparse **LU with partial (row)
-//! pivoting** handles non-symmetric and indefinite matrices robustly. faer's sparse LU (COLAMD
-//! column ordering, simplicial for small/very sparse factors, supernodal with dense BLAS-3 kernels
-//! otherwise) is fast enough for the ≈400–1750 unknowns of the target models that the factor-2
-//! saving of a symmetric factorization is not worth the loss of robustness. An LLᵀ variant
-//! (faer `SymbolicLlt`/`Llt`) could be added for problems known to be symmetric positive definite
-//! (e.g. the consistent-acceleration solve with M); it is not implemented.
+//! hence S at large h, or the static tangent — may be **indefinite**. The Newton iterations
+//! therefore factorize through [`crate::iteration_solver::IterationSolver`]: a supernodal
+//! Cholesky of the symmetric part ([`crate::cholesky`]) where S is positive definite — nearly
+//! always in dynamics — and this module's sparse **LU with partial pivoting** (COLAMD column
+//! ordering) for the factorizations where it is not, or for every factorization when
+//! [`crate::iteration_solver::FactorizationMethod::Lu`] is chosen.
 //!
 //! # Reuse
 //!
@@ -287,12 +285,7 @@ impl SparseLu {
             return Err(SolverError::Factorization("matrix has non-finite entries".into()));
         }
         self.factorizations += 1;
-        let mut norm1 = 0.0f64;
-        for j in 0..self.n {
-            let s: f64 = values[self.col_ptr[j]..self.col_ptr[j + 1]].iter().map(|v| v.abs()).sum();
-            norm1 = norm1.max(s);
-        }
-        self.norm1 = norm1;
+        self.norm1 = norm1(&self.col_ptr, values);
         // The pattern was validated in `with_kind`; `new_checked` re-checks in O(nnz) without
         // allocating.
         let sym = SymbolicSparseColMatRef::new_checked(self.n, self.n, &self.col_ptr, None, &self.row_idx);
@@ -360,52 +353,67 @@ impl SparseLu {
         if !self.factored {
             return Err(SolverError::Factorization("condition estimate requested without a factorization".into()));
         }
-        let n = self.n;
         let mut x = std::mem::take(&mut self.work_x);
         let mut y = std::mem::take(&mut self.work_y);
-        let result = (|| {
-            x.fill(1.0 / n as f64);
-            let mut est = 0.0f64;
-            let mut last_j = usize::MAX;
-            for iter in 0..5 {
-                y.copy_from_slice(&x);
-                self.solve_in_place(&mut y)?;
-                let new_est: f64 = y.iter().map(|v| v.abs()).sum();
-                if iter > 0 && new_est <= est {
-                    break;
-                }
-                est = new_est;
-                for (xi, yi) in x.iter_mut().zip(&y) {
-                    *xi = if *yi >= 0.0 { 1.0 } else { -1.0 };
-                }
-                self.solve_transpose_in_place(&mut x)?;
-                let (mut j, mut zmax) = (0, -1.0);
-                for (i, zi) in x.iter().enumerate() {
-                    if zi.abs() > zmax {
-                        zmax = zi.abs();
-                        j = i;
-                    }
-                }
-                if iter > 0 && j == last_j {
-                    break;
-                }
-                last_j = j;
-                x.fill(0.0);
-                x[j] = 1.0;
-            }
-            // Higham's extra test vector guards against the estimator's worst cases.
-            for (i, xi) in x.iter_mut().enumerate() {
-                let sign = if i % 2 == 0 { 1.0 } else { -1.0 };
-                *xi = sign * (1.0 + i as f64 / (n.max(2) - 1) as f64);
-            }
-            self.solve_in_place(&mut x)?;
-            let alt: f64 = 2.0 * x.iter().map(|v| v.abs()).sum::<f64>() / (3.0 * n as f64);
-            Ok(self.norm1 * est.max(alt))
-        })();
+        let result = inverse_norm1_estimate(&mut x, &mut y, |v, transpose| self.solve_with(v, transpose));
         self.work_x = x;
         self.work_y = y;
-        result
+        Ok(self.norm1 * result?)
     }
+}
+
+/// Largest column sum of |values| on a CSC pattern: the matrix 1-norm.
+pub fn norm1(col_ptr: &[usize], values: &[f64]) -> f64 {
+    col_ptr.windows(2).map(|w| values[w[0]..w[1]].iter().map(|v| v.abs()).sum::<f64>()).fold(0.0, f64::max)
+}
+
+/// Hager's (1984) estimator of ‖A⁻¹‖₁ as refined by Higham (1988, Alg. 4.1; at most 5
+/// iterations, each one solve with A and one with Aᵀ, plus the alternating-sign test vector).
+/// `solve(v, transpose)` overwrites `v` with `A⁻¹v` (or `A⁻ᵀv`); `x` and `y` are scratch of
+/// length n. The estimate is a lower bound, usually within a factor of 3. No allocation.
+pub fn inverse_norm1_estimate(
+    x: &mut [f64],
+    y: &mut [f64],
+    mut solve: impl FnMut(&mut [f64], bool) -> Result<(), SolverError>,
+) -> Result<f64, SolverError> {
+    let n = x.len();
+    x.fill(1.0 / n as f64);
+    let mut est = 0.0f64;
+    let mut last_j = usize::MAX;
+    for iter in 0..5 {
+        y.copy_from_slice(x);
+        solve(y, false)?;
+        let new_est: f64 = y.iter().map(|v| v.abs()).sum();
+        if iter > 0 && new_est <= est {
+            break;
+        }
+        est = new_est;
+        for (xi, yi) in x.iter_mut().zip(y.iter()) {
+            *xi = if *yi >= 0.0 { 1.0 } else { -1.0 };
+        }
+        solve(x, true)?;
+        let (mut j, mut zmax) = (0, -1.0);
+        for (i, zi) in x.iter().enumerate() {
+            if zi.abs() > zmax {
+                zmax = zi.abs();
+                j = i;
+            }
+        }
+        if iter > 0 && j == last_j {
+            break;
+        }
+        last_j = j;
+        x.fill(0.0);
+        x[j] = 1.0;
+    }
+    // Higham's extra test vector guards against the estimator's worst cases.
+    for (i, xi) in x.iter_mut().enumerate() {
+        let sign = if i % 2 == 0 { 1.0 } else { -1.0 };
+        *xi = sign * (1.0 + i as f64 / (n.max(2) - 1) as f64);
+    }
+    solve(x, false)?;
+    let alt: f64 = 2.0 * x.iter().map(|v| v.abs()).sum::<f64>() / (3.0 * n as f64);
+    Ok(est.max(alt))
 }
 
 #[cfg(test)]

@@ -41,7 +41,8 @@ use std::ops::ControlFlow;
 use std::time::{Duration, Instant};
 
 use crate::integrator::Timing;
-use crate::linear::{FactorizationKind, SparseLu};
+use crate::iteration_solver::{FactorizationMethod, IterationSolver};
+use crate::linear::FactorizationKind;
 use crate::{Evaluation, NewtonFailure, Request, SecondOrderSystem, SolverError, SystemLayout};
 
 /// Backtracking line search parameters.
@@ -76,7 +77,10 @@ pub struct StaticOptions {
     pub residual_tolerance: f64,
     /// Line search.
     pub line_search: LineSearch,
-    /// LU variant.
+    /// Factorization of the tangent (default [`FactorizationMethod::Cholesky`], LU where the
+    /// tangent is not positive definite: past a limit point, under follower loads).
+    pub method: FactorizationMethod,
+    /// LU variant (for [`FactorizationMethod::Lu`] and the fallback).
     pub factorization: FactorizationKind,
 }
 
@@ -89,6 +93,7 @@ impl Default for StaticOptions {
             increment_tolerance: 1e-10,
             residual_tolerance: 1e-10,
             line_search: LineSearch::default(),
+            method: FactorizationMethod::Cholesky,
             factorization: FactorizationKind::Auto,
         }
     }
@@ -174,7 +179,7 @@ pub struct StaticStats {
 pub struct StaticSolver {
     options: StaticOptions,
     layout: SystemLayout,
-    lu: SparseLu,
+    lu: IterationSolver,
     eval: Evaluation,
     zero_v: Vec<f64>,
     q_last: Vec<f64>,
@@ -230,7 +235,7 @@ impl StaticSolver {
         options.validate()?;
         let layout = SystemLayout::new(system, false)?;
         let (n, nnz) = (layout.dof, layout.nnz);
-        let lu = SparseLu::with_kind(n, system.pattern(), options.factorization)?;
+        let lu = IterationSolver::new(n, system.pattern(), options.method, options.factorization)?;
         Ok(Self {
             options,
             layout,
@@ -246,7 +251,7 @@ impl StaticSolver {
     }
 
     /// The linear solver (condition estimate of the last tangent, counters).
-    pub fn linear_solver(&mut self) -> &mut SparseLu {
+    pub fn linear_solver(&mut self) -> &mut IterationSolver {
         &mut self.lu
     }
 

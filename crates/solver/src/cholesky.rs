@@ -1,0 +1,290 @@
+//! Sparse Cholesky (LLᵀ) of the symmetrised iteration matrix, over faer's supernodal solver.
+//!
+//! The dynamic iteration matrix `S = m·M + d·C + K` is symmetric up to the TSDA rate-stiffness
+//! term (the damper moment's dependence on the node frames) and positive definite at the step
+//! sizes dynamics uses (`m = O(1/h²)` dominates the geometric softening). [`SparseCholesky`]
+//! factorizes its symmetric part `½(S + Sᵀ)`: the solution of Newton's iteration is unchanged (the
+//! residual is exact), only the rate of convergence feels the dropped skew part, which is
+//! negligible for creases (docs/solver.md measures both).
+//!
+//! The ordering is AMD on the symmetric pattern (COLAMD, which LU uses, orders for `SᵀS`: more
+//! fill and flops). Symbolic analysis — ordering, elimination tree, supernodes — happens once in
+//! [`SparseCholesky::new`]; [`SparseCholesky::factorize`] reuses it, the factor storage and one
+//! scratch buffer. A non-positive pivot is reported as [`SolverError::NotPositiveDefinite`], so
+//! the caller ([`crate::linear::IterationSolver`]) can fall back to LU for that factorization.
+
+use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
+use faer::linalg::cholesky::llt::factor::{LltParams, LltRegularization};
+use faer::sparse::linalg::cholesky::{
+    factorize_symbolic_cholesky, CholeskySymbolicParams, LltRef, SymbolicCholesky, SymmetricOrdering,
+};
+use faer::sparse::linalg::SupernodalThreshold;
+use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
+use faer::{Conj, MatMut, Par, Side, Spec};
+
+use crate::linear::validate_pattern;
+use crate::{Pattern, SolverError};
+
+/// Sparse LLᵀ of the symmetric part of a matrix with a fixed, structurally symmetric pattern.
+pub struct SparseCholesky {
+    n: usize,
+    /// Lower triangle of the pattern (CSC, diagonal first in each column).
+    lower_col_ptr: Vec<usize>,
+    lower_row_idx: Vec<usize>,
+    /// For each lower entry: the position of (i, j) and of (j, i) in the full pattern's values.
+    lower_source: Vec<[usize; 2]>,
+    lower_values: Vec<f64>,
+    symbolic: SymbolicCholesky<usize>,
+    factor: Vec<f64>,
+    scratch: MemBuffer,
+    factored: bool,
+}
+
+impl std::fmt::Debug for SparseCholesky {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("SparseCholesky")
+            .field("dof", &self.n)
+            .field("lower_nnz", &self.lower_row_idx.len())
+            .field("factor_nnz", &self.factor.len())
+            .field("factored", &self.factored)
+            .finish_non_exhaustive()
+    }
+}
+
+/// Position of each entry's transpose in a CSC pattern, or the first entry whose transpose is
+/// missing (the pattern is not structurally symmetric).
+pub fn transpose_positions(pattern: Pattern<'_>) -> Result<Vec<usize>, (usize, usize)> {
+    let Pattern { col_ptr, row_idx } = pattern;
+    let n = col_ptr.len().saturating_sub(1);
+    let mut out = vec![usize::MAX; row_idx.len()];
+    for j in 0..n {
+        for k in col_ptr[j]..col_ptr[j + 1] {
+            let i = row_idx[k];
+            let column = &row_idx[col_ptr[i]..col_ptr[i + 1]];
+            match column.binary_search(&j) {
+                Ok(p) => out[k] = col_ptr[i] + p,
+                Err(_) => return Err((i, j)),
+            }
+        }
+    }
+    Ok(out)
+}
+
+impl SparseCholesky {
+    /// Symbolic analysis (AMD ordering, supernodal structure) of a structurally symmetric
+    /// `pattern` of size `dof`.
+    pub fn new(dof: usize, pattern: Pattern<'_>) -> Result<Self, SolverError> {
+        validate_pattern(dof, pattern)?;
+        let mirror = transpose_positions(pattern).map_err(|(i, j)| {
+            SolverError::InvalidPattern(format!("pattern is not symmetric: ({j}, {i}) present, ({i}, {j}) missing"))
+        })?;
+        let mut lower_col_ptr = Vec::with_capacity(dof + 1);
+        let mut lower_row_idx = Vec::new();
+        let mut lower_source = Vec::new();
+        lower_col_ptr.push(0);
+        for j in 0..dof {
+            for k in pattern.col_ptr[j]..pattern.col_ptr[j + 1] {
+                if pattern.row_idx[k] >= j {
+                    lower_row_idx.push(pattern.row_idx[k]);
+                    lower_source.push([k, mirror[k]]);
+                }
+            }
+            lower_col_ptr.push(lower_row_idx.len());
+        }
+        let symbolic = {
+            let sym = SymbolicSparseColMatRef::new_checked(dof, dof, &lower_col_ptr, None, &lower_row_idx);
+            // faer's AUTO threshold picks the simplicial path for these matrices, which measured
+            // 3–16× slower than supernodal on sheets of 375–15,933 DOF (issue #11).
+            let params = CholeskySymbolicParams {
+                supernodal_flop_ratio_threshold: SupernodalThreshold::FORCE_SUPERNODAL,
+                ..Default::default()
+            };
+            factorize_symbolic_cholesky(sym, Side::Lower, SymmetricOrdering::Amd, params)
+                .map_err(|e| SolverError::Factorization(format!("symbolic Cholesky: {e:?}")))?
+        };
+        let req = StackReq::or(
+            symbolic.factorize_numeric_llt_scratch::<f64>(Par::Seq, Spec::<LltParams, f64>::default()),
+            symbolic.solve_in_place_scratch::<f64>(1, Par::Seq),
+        );
+        let scratch = MemBuffer::try_new(req)
+            .map_err(|_| SolverError::Factorization("out of memory for Cholesky scratch".into()))?;
+        let factor = vec![0.0; symbolic.len_val()];
+        let lower_values = vec![0.0; lower_row_idx.len()];
+        Ok(Self {
+            n: dof,
+            lower_col_ptr,
+            lower_row_idx,
+            lower_source,
+            lower_values,
+            symbolic,
+            factor,
+            scratch,
+            factored: false,
+        })
+    }
+
+    /// Matrix size.
+    pub fn dof(&self) -> usize {
+        self.n
+    }
+
+    /// Stored entries of the factor L.
+    pub fn factor_nnz(&self) -> usize {
+        self.factor.len()
+    }
+
+    /// Whether a valid factorization is held.
+    pub fn is_factored(&self) -> bool {
+        self.factored
+    }
+
+    /// Drops the current factorization.
+    pub fn invalidate(&mut self) {
+        self.factored = false;
+    }
+
+    /// Largest relative skew part `max |S_ij − S_ji| / max |S_ij|` of `values` on the pattern.
+    pub fn relative_skew(&self, values: &[f64]) -> f64 {
+        let (mut skew, mut size) = (0.0f64, 0.0f64);
+        for &[k, kt] in &self.lower_source {
+            skew = skew.max((values[k] - values[kt]).abs());
+            size = size.max(values[k].abs());
+        }
+        if size > 0.0 {
+            skew / size
+        } else {
+            0.0
+        }
+    }
+
+    /// Numeric LLᵀ of `½(S + Sᵀ)` for the values `values` on the full pattern given to `new`.
+    /// Allocates nothing. A non-positive pivot gives [`SolverError::NotPositiveDefinite`].
+    pub fn factorize(&mut self, values: &[f64]) -> Result<(), SolverError> {
+        self.factored = false;
+        for (out, &[k, kt]) in self.lower_values.iter_mut().zip(&self.lower_source) {
+            *out = if k == kt { values[k] } else { 0.5 * (values[k] + values[kt]) };
+        }
+        let sym = SymbolicSparseColMatRef::new_checked(self.n, self.n, &self.lower_col_ptr, None, &self.lower_row_idx);
+        let a = SparseColMatRef::new(sym, &self.lower_values);
+        let stack = MemStack::new(&mut self.scratch);
+        let result = self.symbolic.factorize_numeric_llt(
+            &mut self.factor,
+            a,
+            Side::Lower,
+            LltRegularization::default(),
+            Par::Seq,
+            stack,
+            Spec::default(),
+        );
+        match result {
+            Ok(_) => {
+                self.factored = true;
+                Ok(())
+            }
+            Err(e) => Err(SolverError::NotPositiveDefinite(format!("{e:?}"))),
+        }
+    }
+
+    /// Solves `½(S + Sᵀ) x = rhs` in place with the held factorization.
+    pub fn solve_in_place(&mut self, rhs: &mut [f64]) -> Result<(), SolverError> {
+        if !self.factored {
+            return Err(SolverError::Factorization("solve requested without a valid factorization".into()));
+        }
+        if rhs.len() != self.n {
+            return Err(SolverError::DimensionMismatch { what: "right-hand side", expected: self.n, got: rhs.len() });
+        }
+        let llt = LltRef::new(&self.symbolic, &self.factor);
+        let x = MatMut::from_column_major_slice_mut(rhs, self.n, 1);
+        llt.solve_in_place_with_conj(Conj::No, x, Par::Seq, MemStack::new(&mut self.scratch));
+        if rhs.iter().all(|v| v.is_finite()) {
+            Ok(())
+        } else {
+            Err(SolverError::SingularMatrix)
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Tridiagonal 1D Laplacian plus `shift` on the diagonal and `skew` above/below.
+    fn tridiagonal(n: usize, shift: f64, skew: f64) -> (Vec<usize>, Vec<usize>, Vec<f64>) {
+        let (mut cp, mut ri, mut v) = (vec![0], vec![], vec![]);
+        for j in 0..n {
+            for i in j.saturating_sub(1)..(j + 2).min(n) {
+                ri.push(i);
+                v.push(if i == j {
+                    2.0 + shift
+                } else if i < j {
+                    -1.0 + skew
+                } else {
+                    -1.0 - skew
+                });
+            }
+            cp.push(ri.len());
+        }
+        (cp, ri, v)
+    }
+
+    fn matvec(cp: &[usize], ri: &[usize], v: &[f64], x: &[f64]) -> Vec<f64> {
+        let mut y = vec![0.0; x.len()];
+        for j in 0..x.len() {
+            for k in cp[j]..cp[j + 1] {
+                y[ri[k]] += v[k] * x[j];
+            }
+        }
+        y
+    }
+
+    #[test]
+    fn solves_spd_and_refactorizes() {
+        let n = 30;
+        for shift in [0.1, 1.0, 10.0] {
+            let (cp, ri, v) = tridiagonal(n, shift, 0.0);
+            let mut ch = SparseCholesky::new(n, Pattern { col_ptr: &cp, row_idx: &ri }).unwrap();
+            ch.factorize(&v).unwrap();
+            let x_true: Vec<f64> = (0..n).map(|i| (i as f64 * 0.3).sin()).collect();
+            let mut x = matvec(&cp, &ri, &v, &x_true);
+            ch.solve_in_place(&mut x).unwrap();
+            for (a, b) in x.iter().zip(&x_true) {
+                // κ ≤ 4/shift + 1 ≤ 41: residual-level error of 1e-13 relative is ample.
+                approx::assert_abs_diff_eq!(a, b, epsilon = 1e-12);
+            }
+        }
+    }
+
+    #[test]
+    fn factorizes_the_symmetric_part() {
+        let n = 12;
+        let (cp, ri, v) = tridiagonal(n, 1.0, 0.3);
+        let (_, _, sym) = tridiagonal(n, 1.0, 0.0);
+        let mut ch = SparseCholesky::new(n, Pattern { col_ptr: &cp, row_idx: &ri }).unwrap();
+        approx::assert_relative_eq!(ch.relative_skew(&v), 0.6 / 3.0, max_relative = 1e-14);
+        ch.factorize(&v).unwrap();
+        let x_true = vec![1.0; n];
+        let mut x = matvec(&cp, &ri, &sym, &x_true);
+        ch.solve_in_place(&mut x).unwrap();
+        for a in &x {
+            approx::assert_abs_diff_eq!(*a, 1.0, epsilon = 1e-12);
+        }
+    }
+
+    #[test]
+    fn indefinite_matrix_is_reported_not_solved() {
+        let n = 10;
+        let (cp, ri, v) = tridiagonal(n, -3.0, 0.0);
+        let mut ch = SparseCholesky::new(n, Pattern { col_ptr: &cp, row_idx: &ri }).unwrap();
+        assert!(matches!(ch.factorize(&v), Err(SolverError::NotPositiveDefinite(_))));
+        assert!(!ch.is_factored());
+        let mut x = vec![1.0; n];
+        assert!(ch.solve_in_place(&mut x).is_err());
+    }
+
+    #[test]
+    fn unsymmetric_pattern_is_rejected() {
+        // [[1, 0], [1, 1]]: (1, 0) present, (0, 1) missing.
+        let r = SparseCholesky::new(2, Pattern { col_ptr: &[0, 2, 3], row_idx: &[0, 1, 1] });
+        assert!(matches!(r, Err(SolverError::InvalidPattern(_))));
+    }
+}
