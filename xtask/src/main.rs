@@ -11,6 +11,9 @@
 //!   `docs/performance.md` and figures in `validation/figures/`.
 //! * `stress` — the numerical-stability stress scenes of `validation/stress/`; every criterion is
 //!   evaluated from the runs and `docs/robustness.md` is written (exit 1 if one fails).
+//! * `speed [--baseline REV] [--quick]` — wall time of the paper scenes through `origami run`, and
+//!   with `--baseline` the same scenes by an older commit built in the same run: speed-up ratios
+//!   and history agreement in `docs/speed.md`.
 use std::process::{Command, ExitCode};
 
 mod data;
@@ -18,12 +21,14 @@ mod numerics;
 mod plot;
 mod report;
 mod runner;
+mod speed;
 mod stress;
 mod validate;
 mod workprec;
 
 const USAGE: &str =
-    "usage: cargo xtask ci | validate [--quick] [--update-references] | work-precision [--quick] | stress";
+    "usage: cargo xtask ci | validate [--quick] [--update-references] | work-precision [--quick] | stress | speed \
+     [--baseline REV] [--quick]";
 
 fn run(args: &[&str]) -> bool {
     eprintln!("$ cargo {}", args.join(" "));
@@ -68,6 +73,24 @@ fn main() -> ExitCode {
             finish(workprec::main(workprec::Options { quick: flags.contains(&"--quick") }))
         }
         Some("stress") if flags.is_empty() => finish(stress::main()),
+        Some("speed") => {
+            let mut opts = speed::Options { baseline: None, quick: false };
+            let mut it = flags.iter();
+            while let Some(&f) = it.next() {
+                match (f, it.clone().next()) {
+                    ("--quick", _) => opts.quick = true,
+                    ("--baseline", Some(&rev)) if !rev.starts_with("--") => {
+                        opts.baseline = Some(rev.to_string());
+                        it.next();
+                    }
+                    _ => {
+                        eprintln!("{USAGE}\n(unknown or incomplete option {f:?})");
+                        return ExitCode::from(2);
+                    }
+                }
+            }
+            finish(speed::main(opts))
+        }
         other => {
             eprintln!("{USAGE}\n(unknown verb or option: {other:?} {flags:?})");
             ExitCode::from(2)

@@ -1208,14 +1208,14 @@ fn integrator(cx: &Cx, raw: &Spanned<RawIntegrator>) -> Result<IntegratorSetting
         }
     };
     let newton = match &r.newton {
-        None => NewtonKind::Full,
+        None => NewtonKind::Modified,
         Some(v) => match cx.choice("integrator.newton", v, &["full", "modified"])? {
             "full" => NewtonKind::Full,
             _ => NewtonKind::Modified,
         },
     };
     let tolerance = match &r.tolerance {
-        None => 1e-10,
+        None => DEFAULT_TOLERANCE,
         Some(v) => {
             cx.checked("integrator.tolerance", v, Dimension::NONE, |x| x > 0.0 && x < 1.0, "must lie in (0, 1)")?
         }
@@ -1244,6 +1244,12 @@ fn integrator(cx: &Cx, raw: &Spanned<RawIntegrator>) -> Result<IntegratorSetting
         max_backtracks,
     })
 }
+
+/// Default Newton tolerance (scaled increment and residual) of a scene. Chosen from the
+/// main job's data (docs/solver.md): against full Newton at 1e-10, modified Newton at 1e-7 moves
+/// the marker history by 1.3e-6 and the crease fold angle by 1.3e-5 of their ranges (1e-6 moved
+/// the fold angle by 1.2e-4, beyond the 1e-4 the validated curves allow).
+pub const DEFAULT_TOLERANCE: f64 = 1e-7;
 
 /// Read and validate a scene from TOML text (see `docs/scene-format.md`).
 pub fn parse(src: &str) -> Result<Scene> {
