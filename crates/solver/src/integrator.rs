@@ -90,10 +90,12 @@
 //! * [`NewtonStrategy::Modified`]: the factorization is kept across iterations and steps and
 //!   refreshed (tangent evaluation + factorization) when the contraction rate
 //!   `‖Δq_i‖/‖Δq_{i−1}‖` exceeds `contraction_limit` (default 0.5), after `refresh_after`
-//!   iterations on the same factorization (default 8), when the observed contraction rate
-//!   predicts that the remaining iterations on this factorization will not reach the tolerance
-//!   (`ln(tol/‖Δq_i‖)/ln(ratio)` beyond the budget), when the step size changes, at the first
-//!   iteration of a retried step, and at the start. When modified Newton stalls (iteration limit
+//!   iterations on the same factorization (default 8), when the step size changes, at the first
+//!   iteration of a retried step, and at the start. (A rule that refreshed as soon as the observed
+//!   rate predicted more iterations than the budget left refreshed at almost every step of the
+//!   Miura-ori — 1002 factorizations in 1059 iterations against 38 — and cost twice the time: an
+//!   iteration on a held factorization costs one residual, a refresh a tangent and a
+//!   factorization.) When modified Newton stalls (iteration limit
 //!   or divergence), the attempt is repeated with full Newton before the driver halves the step
 //!   ([`Counters::full_newton_fallbacks`]).
 //!
@@ -1136,30 +1138,12 @@ impl Core {
                 } else {
                     growth = 0;
                 }
-            } else if ratio > contraction_limit
-                || iters_on_factor >= refresh_after
-                || iterations_to_converge(increment, ratio, self.options.increment_tolerance)
-                    > (refresh_after - iters_on_factor) as f64
-            {
+            } else if ratio > contraction_limit || iters_on_factor >= refresh_after {
                 refresh = true;
             }
             prev_increment = increment;
         }
         Err(fail(NewtonFailure::MaxIterations, self.options.max_iterations, residual, increment, worst))
-    }
-}
-
-/// Iterations a linearly contracting iteration (`‖Δq_{i+1}‖ = ratio ‖Δq_i‖`) needs from
-/// `increment` to reach `tolerance`; infinite when it does not contract.
-fn iterations_to_converge(increment: f64, ratio: f64, tolerance: f64) -> f64 {
-    if increment <= tolerance {
-        0.0
-    } else if ratio.is_finite() && ratio > 0.0 && ratio < 1.0 {
-        (tolerance / increment).ln() / ratio.ln()
-    } else if ratio == 0.0 {
-        1.0
-    } else {
-        f64::INFINITY
     }
 }
 
