@@ -7,7 +7,9 @@
 //! * [`simple_fold`]: two rectangular facets joined by one straight crease, hanging as in the seed's
 //!   experiment (§4.2, Fig. 5);
 //! * [`miura_ori`]: `m × n` unit cells of the Miura-ori from `a`, `b`, `γ` and a fold state
-//!   (seed §4.3, Fig. 6; design note §6.6).
+//!   (seed §4.3, Fig. 6; design note §6.6);
+//! * [`fold_mesh`]: any FOLD crease pattern's faces → a structured quad mesh with node provenance
+//!   and the scene's node sets (issue 12, item 2; pure geometry, no DOF).
 //!
 //! Every generator places each facet by a *rigid* map of the flat pattern, so the reference is a
 //! rigid fold: stress-free, with every crease's rest angle implied by the geometry.
@@ -15,6 +17,8 @@
 //! Fold angles follow the seed's Eq. 17 and FOLD's `edges_foldAngle`: measured from flat
 //! (0 = flat), valley positive, mountain negative.
 #![warn(missing_docs)]
+
+pub mod fold_mesh;
 
 use ancf_assembly::{mesh_sheet, AssemblyError, CreaseSegment, FlatFacet, RigidPlacement, SheetMesh};
 use ancf_element::Vec3;
