@@ -63,13 +63,16 @@
 pub mod connector;
 pub mod dof;
 pub mod dynamics;
+pub mod general;
+mod local_map;
 pub mod model;
 pub mod sheet;
 pub mod system;
 
 pub use connector::{Connector, ConnectorEnergy, ConnectorError, ConnectorOutput, CreaseConnector, RevoluteConnector};
-pub use dof::{Gvec, GvecKind, SlotRef};
+pub use dof::{Gvec, GvecKind, SlotRef, MAX_SLOT_TERMS};
 pub use dynamics::Assembled;
+pub use general::{GeneralMeshError, QuadElement, QuadNode, QuadSheet, SharingOptions};
 pub use model::{
     CreaseCoefficient, CreaseSpec, Distribution, FixedValue, Model, ModelElement, Node, PrescribedMotion,
     ScalarHistory, SupportKind, VectorHistory,
@@ -84,6 +87,9 @@ pub enum AssemblyError {
     /// The mesh or model description is invalid.
     #[error("invalid mesh: {0}")]
     InvalidMesh(String),
+    /// A general quad sheet is degenerate or cannot be shared ([`general::QuadSheet::build`]).
+    #[error("general sheet: {0}")]
+    GeneralMesh(#[from] general::GeneralMeshError),
     /// Two elements give one shared unknown different reference values.
     #[error("inconsistent reference for the {what}: {existing:?} vs {new:?}")]
     InconsistentReference {

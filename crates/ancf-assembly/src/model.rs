@@ -186,12 +186,9 @@ impl Model {
     }
 
     fn check_slots(&self, slots: &[SlotRef]) -> Result<(), AssemblyError> {
-        for s in slots {
-            if s.gvec >= self.gvecs.len() || !s.coeff.is_finite() || s.coeff == 0.0 {
-                return Err(AssemblyError::InvalidMesh(format!(
-                    "slot refers to unknown {} with coefficient {}",
-                    s.gvec, s.coeff
-                )));
+        for (g, c) in slots.iter().flat_map(SlotRef::terms) {
+            if g >= self.gvecs.len() || !c.is_finite() || c == 0.0 {
+                return Err(AssemblyError::InvalidMesh(format!("slot refers to unknown {g} with coefficient {c}")));
             }
         }
         Ok(())
@@ -233,7 +230,7 @@ impl Model {
             let law = LinearSpringDamper::new(spec.stiffness.at(cn), spec.damping.at(cn))
                 .with_actuator(spec.actuator.clone());
             let slots = [cn.tangent, cn.transverse_a, cn.transverse_b];
-            let reference = slots.map(|s| s.coeff * self.gvecs[s.gvec].reference);
+            let reference = slots.map(|s| s.reference_value(&self.gvecs));
             let connector = CreaseConnector::from_reference(law, slots, reference)
                 .map_err(|e| AssemblyError::InvalidMesh(format!("crease node {i} (segment {}): {e}", cn.segment)))?;
             added.push(self.add_crease_connector(Box::new(connector), i)?);

@@ -285,7 +285,7 @@ impl Mesher<'_> {
                 reference,
                 "crease tangent",
             )?;
-            return Ok(SlotRef { gvec: g, coeff: cosine.signum() });
+            return Ok(SlotRef::scaled(g, cosine.signum()));
         }
         // Rule 2: facet-own gradient along the canonical direction (flat angle in [0°, 180°)).
         let full = d[1].atan2(d[0]).to_degrees().rem_euclid(360.0);
@@ -300,7 +300,7 @@ impl Mesher<'_> {
             reference,
             "facet gradient",
         )?;
-        Ok(SlotRef { gvec: g, coeff: sign })
+        Ok(SlotRef::scaled(g, sign))
     }
 }
 
@@ -487,7 +487,7 @@ fn find_crease_nodes(m: &mut Mesher<'_>, facets: &[FlatFacet]) -> Result<(), Ass
             let orient = |slot: SlotRef| {
                 let y = flat_direction(&m.mesh, slot.gvec);
                 let yc = [slot.coeff * y[0], slot.coeff * y[1]];
-                SlotRef { gvec: slot.gvec, coeff: slot.coeff * cross2(t, yc).signum() }
+                SlotRef::scaled(slot.gvec, slot.coeff * cross2(t, yc).signum())
             };
             let prev = if idx == 0 { s } else { found[idx - 1].1 };
             let next = if idx + 1 == count { s } else { found[idx + 1].1 };

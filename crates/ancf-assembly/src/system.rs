@@ -2,13 +2,13 @@
 //! evaluation of generalized force and tangents.
 
 use crate::connector::{ConnectorEnergy, ConnectorOutput};
-use crate::dof::{GvecKind, SlotRef};
+use crate::dof::GvecKind;
+use crate::local_map::{gather, LocalMap, NONE};
 use crate::model::{FixedValue, Model};
 use crate::AssemblyError;
 use ancf_element::{ElasticEnergy, Vec3};
 use rayon::prelude::*;
 
-const NONE: u32 = u32::MAX;
 /// Elements evaluated in parallel between two serial scatter passes. Large enough to amortise
 /// rayon's scheduling, small enough to keep the local buffers (≈ 11 kB per plate) in cache.
 const CHUNK: usize = 256;
@@ -87,16 +87,6 @@ fn for_each_element_chunk<W, S>(
     }
 }
 
-/// `force[rows[i]] += sign · coeff_i · f_i` over the 3 × `slots.len()` local components (rows
-/// `NONE` are fixed DOF).
-fn scatter_force(force: &mut [f64], rows: &[u32], slots: &[SlotRef], f: &[Vec3], sign: f64) {
-    for i in 0..3 * slots.len() {
-        if rows[i] != NONE {
-            force[rows[i] as usize] += sign * slots[i / 3].coeff * f[i / 3][i % 3];
-        }
-    }
-}
-
 /// Energy of the current state, split by component (design note §7.1 energy balance).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct EnergyReport {
@@ -124,21 +114,15 @@ pub struct System {
     fixed: Vec<(usize, usize, FixedValue)>,
     col_ptr: Vec<usize>,
     row_idx: Vec<usize>,
-    element_rows: Vec<Box<[u32]>>,
-    element_scatter: Vec<Box<[u32]>>,
+    element_maps: Vec<LocalMap>,
     element_mass: Vec<Box<[f64]>>,
-    connector_rows: Vec<Box<[u32]>>,
-    connector_scatter: Vec<Box<[u32]>>,
+    connector_maps: Vec<LocalMap>,
     mass: Vec<f64>,
     gravity_free: Vec<f64>,
     gravity_full: Vec<Vec3>,
     prescribed_coupling: Vec<(usize, usize, usize, f64)>,
     dof_scale: Vec<f64>,
     effects: Vec<String>,
-}
-
-fn local_rows(dof_index: &[[u32; 3]], slots: &[crate::SlotRef]) -> Box<[u32]> {
-    slots.iter().flat_map(|s| dof_index[s.gvec]).collect()
 }
 
 impl System {
@@ -178,10 +162,11 @@ impl System {
         // Sparse pattern: every pair of free DOF that share an element or a connector; point
         // masses sit on position diagonals.
         let mut columns: Vec<Vec<usize>> = vec![Vec::new(); free];
-        let element_rows: Vec<Box<[u32]>> = model.elements.iter().map(|e| local_rows(&dof_index, &e.slots)).collect();
-        let connector_rows: Vec<Box<[u32]>> =
-            model.connectors.iter().map(|c| local_rows(&dof_index, c.slots())).collect();
-        for rows in element_rows.iter().chain(&connector_rows) {
+        let mut element_maps: Vec<LocalMap> =
+            model.elements.iter().map(|e| LocalMap::new(&dof_index, &e.slots)).collect();
+        let mut connector_maps: Vec<LocalMap> =
+            model.connectors.iter().map(|c| LocalMap::new(&dof_index, c.slots())).collect();
+        for rows in element_maps.iter().chain(&connector_maps).map(LocalMap::rows) {
             for &j in rows.iter().filter(|&&j| j != NONE) {
                 columns[j as usize].extend(rows.iter().filter(|&&i| i != NONE).map(|&i| i as usize));
             }
@@ -207,11 +192,9 @@ impl System {
                 Err(_) => NONE,
             }
         };
-        let scatter = |rows: &[u32]| -> Box<[u32]> {
-            rows.iter().flat_map(|&i| rows.iter().map(move |&j| (i, j))).map(|(i, j)| find(i, j)).collect()
-        };
-        let element_scatter: Vec<Box<[u32]>> = element_rows.iter().map(|r| scatter(r)).collect();
-        let connector_scatter: Vec<Box<[u32]>> = connector_rows.iter().map(|r| scatter(r)).collect();
+        for map in element_maps.iter_mut().chain(connector_maps.iter_mut()) {
+            map.set_scatter(find);
+        }
 
         // Constant mass (seed Eq. 5) and body-force weights.
         let mut mass = vec![0.0; row_idx.len()];
@@ -232,21 +215,21 @@ impl System {
             let n = el.element.slot_count();
             let mut m = vec![0.0; n * n];
             el.element.mass_matrix(&mut m);
-            let rows = &element_rows[ei];
-            let sc = &element_scatter[ei];
-            for k in 0..n {
-                for l in 0..n {
-                    let w = el.slots[k].coeff * el.slots[l].coeff * m[k * n + l];
+            let map = &element_maps[ei];
+            let rows = map.rows();
+            // M = Gᵀ (m ⊗ I₃) G, term by term (one term per slot on parallelogram sheets).
+            for tk in 0..map.term_count() {
+                let (k, _, ck) = map.term(tk);
+                for tl in 0..map.term_count() {
+                    let (l, g, cl) = map.term(tl);
+                    let w = ck * cl * m[k * n + l];
                     for c in 0..3 {
-                        let (i, j) = (3 * k + c, 3 * l + c);
-                        let idx = sc[i * 3 * n + j];
+                        let (i, j) = (3 * tk + c, 3 * tl + c);
+                        let idx = map.position(i, j);
                         if idx != NONE {
                             mass[idx as usize] += w;
-                        } else if rows[i] != NONE {
-                            let g = el.slots[l].gvec;
-                            if prescribed[3 * g + c].is_some() {
-                                prescribed_coupling.push((rows[i] as usize, g, c, w));
-                            }
+                        } else if rows[i] != NONE && prescribed[3 * g + c].is_some() {
+                            prescribed_coupling.push((rows[i] as usize, g, c, w));
                         }
                     }
                 }
@@ -254,8 +237,9 @@ impl System {
             if let Some(g) = model.gravity {
                 weights.resize(n, 0.0);
                 el.element.body_force_weights(&mut weights);
-                for k in 0..n {
-                    gravity_full[el.slots[k].gvec] += el.slots[k].coeff * weights[k] * g;
+                for t in 0..map.term_count() {
+                    let (k, gv, c) = map.term(t);
+                    gravity_full[gv] += c * weights[k] * g;
                 }
             }
             element_mass.push(m.into_boxed_slice());
@@ -321,11 +305,9 @@ impl System {
             fixed,
             col_ptr,
             row_idx,
-            element_rows,
-            element_scatter,
+            element_maps,
             element_mass,
-            connector_rows,
-            connector_scatter,
+            connector_maps,
             mass,
             gravity_free,
             gravity_full,
@@ -406,7 +388,7 @@ impl System {
                     Some(p) => format!("node {n} (flat {:.4}, {:.4})", p[0], p[1]),
                     None => format!("node {n}"),
                 });
-                let element = self.model.elements.iter().position(|e| e.slots.iter().any(|s| s.gvec == g));
+                let element = self.model.elements.iter().position(|e| e.slots.iter().any(|s| s.uses(g)));
                 let element = element.map_or(String::new(), |e| format!(", element {e}"));
                 let kind = match &gv.kind {
                     GvecKind::Position => "position".to_string(),
@@ -488,9 +470,7 @@ impl System {
         let elements = &self.model.elements;
         let work = |(local, el): (&mut Local, &crate::ModelElement)| {
             let n = el.slots.len();
-            for (k, s) in el.slots.iter().enumerate() {
-                local.e[k] = s.coeff * full_q[s.gvec];
-            }
+            gather(&el.slots, full_q, &mut local.e[..n]);
             if want_k {
                 el.element.internal_force_and_tangent(&local.e[..n], &mut local.f[..n], &mut local.k[..9 * n * n]);
             } else {
@@ -498,20 +478,10 @@ impl System {
             }
         };
         for_each_element_chunk(elements, locals, *parallel, work, |local, ei| {
-            let el = &elements[ei];
-            let n3 = 3 * el.slots.len();
-            scatter_force(force, &self.element_rows[ei], &el.slots, &local.f, -1.0);
+            let map = &self.element_maps[ei];
+            map.scatter_force(force, &local.f, -1.0);
             if let Some(kv) = stiffness.as_deref_mut() {
-                let sc = &self.element_scatter[ei];
-                for i in 0..n3 {
-                    let ci = el.slots[i / 3].coeff;
-                    for j in 0..n3 {
-                        let idx = sc[i * n3 + j];
-                        if idx != NONE {
-                            kv[idx as usize] += ci * el.slots[j / 3].coeff * local.k[i * n3 + j];
-                        }
-                    }
-                }
+                map.scatter_matrix(kv, &local.k, elements[ei].slots.len());
             }
         });
         // Connectors: Q directly (serial: they are cheap next to the plates).
@@ -519,10 +489,8 @@ impl System {
         for (ci, con) in self.model.connectors.iter().enumerate() {
             let slots = con.slots();
             let n = slots.len();
-            for (k, s) in slots.iter().enumerate() {
-                local.e[k] = s.coeff * full_q[s.gvec];
-                local.v[k] = s.coeff * full_v[s.gvec];
-            }
+            gather(slots, full_q, &mut local.e[..n]);
+            gather(slots, full_v, &mut local.v[..n]);
             let out = ConnectorOutput {
                 force: &mut local.f[..n],
                 stiffness: if want_k { Some(&mut local.k[..9 * n * n]) } else { None },
@@ -533,19 +501,11 @@ impl System {
                 time: t,
                 message: e.0,
             })?;
-            scatter_force(force, &self.connector_rows[ci], slots, &local.f, 1.0);
-            let n3 = 3 * n;
-            let sc = &self.connector_scatter[ci];
+            let map = &self.connector_maps[ci];
+            map.scatter_force(force, &local.f, 1.0);
             for (values, src) in [(stiffness.as_deref_mut(), &local.k), (damping.as_deref_mut(), &local.c)] {
-                let Some(values) = values else { continue };
-                for i in 0..n3 {
-                    let cf = slots[i / 3].coeff;
-                    for j in 0..n3 {
-                        let idx = sc[i * n3 + j];
-                        if idx != NONE {
-                            values[idx as usize] += cf * slots[j / 3].coeff * src[i * n3 + j];
-                        }
-                    }
+                if let Some(values) = values {
+                    map.scatter_matrix(values, src, n);
                 }
             }
         }
@@ -600,29 +560,25 @@ impl System {
         let elements = &self.model.elements;
         let work = |(local, el): (&mut Local, &crate::ModelElement)| {
             let n = el.slots.len();
-            for (k, s) in el.slots.iter().enumerate() {
-                local.e[k] = s.coeff * full_q[s.gvec];
-            }
+            gather(&el.slots, full_q, &mut local.e[..n]);
             local.energy = el.element.energy(&local.e[..n]);
             el.element.internal_force(&local.e[..n], &mut local.f[..n]);
         };
         for_each_element_chunk(elements, locals, *parallel, work, |local, ei| {
             potential += local.energy.membrane + local.energy.bending;
-            scatter_force(force, &self.element_rows[ei], &elements[ei].slots, &local.f, -1.0);
+            self.element_maps[ei].scatter_force(force, &local.f, -1.0);
         });
         let local = &mut locals[0];
         for (ci, con) in self.model.connectors.iter().enumerate() {
             let slots = con.slots();
             let n = slots.len();
-            for (k, s) in slots.iter().enumerate() {
-                local.e[k] = s.coeff * full_q[s.gvec];
-            }
+            gather(slots, full_q, &mut local.e[..n]);
             let v = con
                 .conservative(&local.e[..n], &mut local.f[..n])
                 .map_err(|e| AssemblyError::ConnectorPotential { connector: ci, message: e.0 })?
                 .ok_or_else(|| AssemblyError::NoPotential(format!("connector {ci} does not provide its potential")))?;
             potential += v;
-            scatter_force(force, &self.connector_rows[ci], slots, &local.f, 1.0);
+            self.connector_maps[ci].scatter_force(force, &local.f, 1.0);
         }
         if self.model.gravity.is_some() {
             for (f, g) in force.iter_mut().zip(&self.gravity_free) {
@@ -660,10 +616,8 @@ impl System {
         let local = &mut ws.locals[0];
         for (ei, el) in self.model.elements.iter().enumerate() {
             let n = el.slots.len();
-            for (k, s) in el.slots.iter().enumerate() {
-                local.e[k] = s.coeff * ws.q[s.gvec];
-                local.v[k] = s.coeff * ws.v[s.gvec];
-            }
+            gather(&el.slots, &ws.q, &mut local.e[..n]);
+            gather(&el.slots, &ws.v, &mut local.v[..n]);
             local.energy = el.element.energy(&local.e[..n]);
             report.membrane += local.energy.membrane;
             report.bending += local.energy.bending;
@@ -680,10 +634,8 @@ impl System {
         for (ci, con) in self.model.connectors.iter().enumerate() {
             let slots = con.slots();
             let n = slots.len();
-            for (k, s) in slots.iter().enumerate() {
-                local.e[k] = s.coeff * ws.q[s.gvec];
-                local.v[k] = s.coeff * ws.v[s.gvec];
-            }
+            gather(slots, &ws.q, &mut local.e[..n]);
+            gather(slots, &ws.v, &mut local.v[..n]);
             let out = ConnectorOutput { force: &mut local.f[..n], stiffness: None, damping: None };
             local.connector = con
                 .evaluate(&local.e[..n], &local.v[..n], t, out)
@@ -708,9 +660,7 @@ impl System {
         let local = &mut ws.locals[0];
         for el in &self.model.elements {
             let n = el.slots.len();
-            for (k, s) in el.slots.iter().enumerate() {
-                local.e[k] = s.coeff * full_state[s.gvec];
-            }
+            gather(&el.slots, full_state, &mut local.e[..n]);
             out.push(el.element.energy(&local.e[..n]));
         }
     }
@@ -718,7 +668,7 @@ impl System {
     /// Current position of a material point of an element (`local ∈ [0,1]²`), from a full state.
     pub fn material_point(&self, full_state: &[Vec3], element: usize, local: [f64; 2]) -> Option<Vec3> {
         let el = self.model.elements.get(element)?;
-        let e: Vec<Vec3> = el.slots.iter().map(|s| s.coeff * full_state[s.gvec]).collect();
+        let e: Vec<Vec3> = el.slots.iter().map(|s| s.value(full_state)).collect();
         Some(el.element.position(&e, local))
     }
 
@@ -727,7 +677,7 @@ impl System {
         out.clear();
         for &(ci, _) in &self.model.crease_connectors {
             let con = &self.model.connectors[ci];
-            let e = con.slots().iter().map(|s| s.coeff * full_state[s.gvec]);
+            let e = con.slots().iter().map(|s| s.value(full_state));
             let e: [Vec3; 3] = {
                 let mut a = [Vec3::zeros(); 3];
                 for (d, x) in a.iter_mut().zip(e) {

@@ -1,6 +1,6 @@
 //! Assembled residual and tangents: rigid motions, crease energy, finite differences, parallel parity.
 mod common;
-use ancf_assembly::{CreaseCoefficient, CreaseSpec, Distribution, GvecKind, Model, Output, SupportKind, System};
+use ancf_assembly::{CreaseCoefficient, CreaseSpec, Distribution, GvecKind, Model, SupportKind, System};
 use ancf_element::{PlateSettings, PlateTerms, Vec3};
 use approx::assert_relative_eq;
 use common::*;
@@ -193,17 +193,7 @@ fn parallel_assembly_equals_serial_assembly() {
     let system = loaded_fold_mesh(PlateTerms::default(), [4, 4]);
     assert_eq!(system.model().elements().len(), 32);
     let (q, v) = perturbed(&system, 9, 0.05);
-    let nnz = system.row_idx().len();
-    let mut results = Vec::new();
-    for parallel in [false, true] {
-        let mut ws = system.workspace();
-        ws.parallel = parallel;
-        let (mut f, mut k, mut c) = (vec![0.0; q.len()], vec![0.0; nnz], vec![0.0; nnz]);
-        system
-            .evaluate(&mut ws, &q, &v, 0.1, Output { force: &mut f, stiffness: Some(&mut k), damping: Some(&mut c) })
-            .unwrap();
-        results.push((f, k, c));
-    }
+    let results = serial_and_parallel(&system, &q, &v, 0.1);
     assert_eq!(results[0], results[1], "serial and parallel assembly must agree exactly");
 }
 
@@ -309,26 +299,6 @@ fn ground_tsda_restores_rotation_about_its_axis() {
     let e = evaluate(&system, &q, &v, 0.0);
     assert!(tangent_error(&system, &q, &v, 0.0, &e.stiffness, false, 1e-7) < 1e-6);
     assert!(tangent_error(&system, &q, &v, 0.0, &e.damping, true, 1e-4) < 1e-6);
-}
-
-/// Largest |Q_c + ∂V/∂q| by central differences of `System::potential`, relative to max |Q_c|.
-fn potential_gradient_error(system: &System, q: &[f64]) -> f64 {
-    let mut ws = system.workspace();
-    let mut qc = vec![0.0; q.len()];
-    system.potential(&mut ws, q, &mut qc).unwrap();
-    let scale = qc.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-    let mut scratch = vec![0.0; q.len()];
-    let mut worst = 0.0f64;
-    for i in 0..q.len() {
-        let h = 1e-6 * system.dof_scale(i);
-        let mut qp = q.to_vec();
-        qp[i] += h;
-        let vp = system.potential(&mut ws, &qp, &mut scratch).unwrap();
-        qp[i] -= 2.0 * h;
-        let vm = system.potential(&mut ws, &qp, &mut scratch).unwrap();
-        worst = worst.max((qc[i] + (vp - vm) / (2.0 * h)).abs() / scale);
-    }
-    worst
 }
 
 #[test]

@@ -115,3 +115,38 @@ pub fn tangent_error(system: &System, q: &[f64], v: &[f64], t: f64, values: &[f6
     }
     err / scale
 }
+
+/// Largest |Q_c + ∂V/∂q| by central differences of `System::potential`, relative to max |Q_c|.
+pub fn potential_gradient_error(system: &System, q: &[f64]) -> f64 {
+    let mut ws = system.workspace();
+    let mut qc = vec![0.0; q.len()];
+    system.potential(&mut ws, q, &mut qc).unwrap();
+    let scale = qc.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let mut scratch = vec![0.0; q.len()];
+    let mut worst = 0.0f64;
+    for i in 0..q.len() {
+        let h = 1e-6 * system.dof_scale(i);
+        let mut qp = q.to_vec();
+        qp[i] += h;
+        let vp = system.potential(&mut ws, &qp, &mut scratch).unwrap();
+        qp[i] -= 2.0 * h;
+        let vm = system.potential(&mut ws, &qp, &mut scratch).unwrap();
+        worst = worst.max((qc[i] + (vp - vm) / (2.0 * h)).abs() / scale);
+    }
+    worst
+}
+
+/// (force, K, C) of one evaluation, serial and parallel (rayon), for bitwise comparison.
+pub fn serial_and_parallel(system: &System, q: &[f64], v: &[f64], t: f64) -> Vec<(Vec<f64>, Vec<f64>, Vec<f64>)> {
+    let nnz = system.row_idx().len();
+    let mut results = Vec::new();
+    for parallel in [false, true] {
+        let mut ws = system.workspace();
+        ws.parallel = parallel;
+        let (mut f, mut k, mut c) = (vec![0.0; q.len()], vec![0.0; nnz], vec![0.0; nnz]);
+        let out = Output { force: &mut f, stiffness: Some(&mut k), damping: Some(&mut c) };
+        system.evaluate(&mut ws, q, v, t, out).unwrap();
+        results.push((f, k, c));
+    }
+    results
+}
