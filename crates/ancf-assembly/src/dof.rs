@@ -108,7 +108,9 @@ pub enum GvecKind {
     /// Position `r` of a node (shared by every element touching it).
     Position,
     /// Gradient of facet `facet` along the flat in-plane unit direction `flat_direction`
-    /// (canonical: angle in [0°, 180°)), shared by the elements of that facet at the node.
+    /// (canonical: angle in [0°, 180°)), shared by the elements of that facet at the node. For a
+    /// [`crate::QuadSheet`] the direction is in the facet's own frame (`docs/general-facets.md`
+    /// §2): `r_X`, `r_Y` of a facet node, a boundary ray's tangent, or a straight sector's `y`.
     FacetGradient {
         /// Facet index.
         facet: usize,

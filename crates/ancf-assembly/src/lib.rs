@@ -6,6 +6,9 @@
 //! * [`sheet`]: meshing a flat crease pattern (parallelogram facets with rigid stress-free
 //!   placements, crease segments) into plates whose crease nodes **share** position and
 //!   along-crease gradient — the revolute joint of seed Eq. 14 eliminated exactly in the DOF map;
+//! * [`general`]: a sheet of **general quad elements** ([`QuadSheet`]: trapezoids, kites,
+//!   triangles split into quads, vertices of any degree) whose nodes are shared by the sector rules
+//!   of `docs/general-facets.md`, into the same [`SheetMesh`] the parallelogram mesher produces;
 //! * [`Model`]: unknowns, nodes, elements of *any* [`ancf_element::Element`] type, connectors
 //!   ([`Connector`]: crease TSDAs, applied moments, a user's own), supports, point masses, gravity,
 //!   point forces;
@@ -15,8 +18,12 @@
 //!
 //! ## The DOF scheme (design note §6)
 //!
-//! Every global unknown is a 3-vector ("gvec"); an element slot `k` refers to one with a
-//! coefficient, `E_k = coeff · q[gvec]` ([`SlotRef`]). Three kinds of gvec:
+//! Every global unknown is a 3-vector ("gvec"); an element slot `k` is a short fixed-size linear
+//! combination of them, `E_k = Σ_j c_j · q[g_j]` ([`SlotRef`], at most [`MAX_SLOT_TERMS`] terms).
+//! On parallelogram sheets every slot has one term with coefficient ±1, `E_k = ±q[gvec]`, and the
+//! assembly does exactly what it did before combinations existed (bit-identical results); on
+//! general facets a gradient slot combines the two unknowns of its sector, e.g.
+//! `r_ξ = (∂X/∂ξ) r_X + (∂Y/∂ξ) r_Y` inside a facet. Three kinds of gvec:
 //!
 //! | gvec | meaning | shared by |
 //! |---|---|---|

@@ -197,10 +197,10 @@ fn edge_curves_of_neighbouring_elements_coincide() {
 }
 
 #[test]
-fn mass_is_density_times_thickness_times_area() {
+fn mass_is_density_times_thickness_times_area_and_gravity_the_weight() {
     for (name, mesh, _) in meshes() {
         let a_total = area(&mesh);
-        let sys = system(mesh, false);
+        let sys = system(mesh.clone(), false);
         let m = dense(&sys, sys.mass());
         let u: Vec<f64> = (0..sys.dof_free()).map(|_| 0.0).collect();
         let mut u = u;
@@ -211,6 +211,22 @@ fn mass_is_density_times_thickness_times_area() {
         }
         let mu: f64 = (0..u.len()).map(|i| u[i] * (0..u.len()).map(|j| m[i][j] * u[j]).sum::<f64>()).sum();
         assert!((mu / (RHO * T * a_total) - 1.0).abs() < 1e-12, "{name}: mass {mu:e} vs {:e}", RHO * T * a_total);
+        // Gravity's consistent load is the weight: lifting the sheet by d costs m g·d.
+        let mut model = Model::from_sheet(mesh.clone(), pet(), PlateSettings::default()).unwrap();
+        let g = Vec3::new(1.0, -2.0, -9810.0);
+        model.set_gravity(g).unwrap();
+        let sys = System::new(model).unwrap();
+        let d = Vec3::new(0.3, 0.2, 1.5);
+        let full = affine(&sys, &Matrix3::identity(), d);
+        let q = free_from_full(&sys, &full);
+        let e = sys.energy(&mut sys.workspace(), &q, &vec![0.0; q.len()], 0.0).unwrap();
+        let weight = RHO * T * a_total * g.dot(&d);
+        assert!(
+            (e.gravity_potential / -weight - 1.0).abs() < 1e-12,
+            "{name}: gravity {:e} vs {:e}",
+            e.gravity_potential,
+            -weight
+        );
     }
 }
 

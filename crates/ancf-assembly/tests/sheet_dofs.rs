@@ -7,7 +7,7 @@ use ancf_assembly::{
 use ancf_element::{PlateSettings, Vec3};
 use approx::assert_relative_eq;
 use common::*;
-use origami_patterns::{miura_ori, simple_fold, MiuraFoldState, MiuraParameters, SimpleFoldState};
+use origami_patterns::{miura_ori, simple_fold, SimpleFoldState};
 use tsda::Actuation;
 
 fn spec(k_per_length: f64, distribution: Distribution) -> CreaseSpec {
@@ -112,18 +112,6 @@ fn mass_of_translation(system: &System) -> f64 {
         }
     }
     total
-}
-
-fn miura(elements: usize) -> MiuraParameters {
-    MiuraParameters {
-        cells: [2, 2],
-        a: 20.0,
-        b: 20.0,
-        gamma: 60f64.to_radians(),
-        state: MiuraFoldState::Height(11.1334),
-        invert: false,
-        elements_per_facet: [elements, elements],
-    }
 }
 
 #[test]

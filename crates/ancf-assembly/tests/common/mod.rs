@@ -150,3 +150,16 @@ pub fn serial_and_parallel(system: &System, q: &[f64], v: &[f64], t: f64) -> Vec
     }
     results
 }
+
+/// The paper's Miura-ori: 2 × 2 cells, a = b = 20 mm, γ = 60°, folded to h = 11.1334 mm.
+pub fn miura(elements: usize) -> origami_patterns::MiuraParameters {
+    origami_patterns::MiuraParameters {
+        cells: [2, 2],
+        a: 20.0,
+        b: 20.0,
+        gamma: 60f64.to_radians(),
+        state: origami_patterns::MiuraFoldState::Height(11.1334),
+        invert: false,
+        elements_per_facet: [elements, elements],
+    }
+}
