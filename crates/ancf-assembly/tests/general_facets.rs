@@ -36,6 +36,8 @@ fn meshes() -> Vec<(&'static str, SheetMesh, Matrix3<f64>)> {
         out.push(("split triangle", build(&|q| q.triangle([[0.0, 0.0], [24.0, 3.0], [7.0, 19.0]], 0, 2)), rotation));
         out.push(("creased triangles", build(&|q| creased_triangles(q, 2)), rotation));
         out.push(("degree-6 vertex", build(&|q| degree_six(q, 2)), rotation));
+        out.push(("T-junction", build(&|q| t_junction(q, 2)), rotation));
+        out.push(("L-shape", build(&|q| l_shape(q, 2)), rotation));
     }
     out
 }
@@ -255,4 +257,12 @@ fn dof_counts_follow_the_node_rules() {
     let mesh = q.build();
     assert_eq!(mesh.crease_nodes.len(), 3);
     assert_eq!(3 * mesh.gvecs.len(), 3 * 12 + 8 * 9);
+    // T-junction: r, the shared tangent of the two collinear rays, the third ray's tangent and the
+    // straight sector's y.
+    let mut q = Quads::flat();
+    t_junction(&mut q, 1);
+    let mesh = q.build();
+    let junction = mesh.nodes.iter().position(|n| n.flat == [10.0, 0.0]).unwrap();
+    assert_eq!(per_node(&mesh, junction), 12);
+    assert_eq!(mesh.segments.len(), 3, "two collinear rays of different segments, one ending crease");
 }

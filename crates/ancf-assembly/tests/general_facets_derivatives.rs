@@ -46,9 +46,10 @@ fn perturbed(system: &System, seed: u64) -> (Vec<f64>, Vec<f64>) {
     (q, v)
 }
 
-fn meshes() -> [(&'static str, System); 3] {
+fn meshes() -> [(&'static str, System); 4] {
     [
         ("degree-6 vertex", creased_system(&|q| degree_six(q, 1))),
+        ("T-junction", creased_system(&|q| t_junction(q, 1))),
         ("creased split triangles", creased_system(&|q| creased_triangles(q, 1))),
         ("kites", creased_system(&kites)),
     ]

@@ -100,3 +100,19 @@ pub fn degree_six(q: &mut Quads, n: usize) {
         q.quad([[0.0, 0.0], p, o, s], k, n, n);
     }
 }
+
+/// A T-junction: a crease along y = 0 between the lower facet and two upper facets, which meet at
+/// a crease x = 10 ending on it — the lower facet's sector at (10, 0) is straight (180°), so the
+/// two collinear rays share one tangent. Skewed, each facet split `n × n`.
+pub fn t_junction(q: &mut Quads, n: usize) {
+    q.quad([[0.0, -8.0], [20.0, -9.0], [20.0, 0.0], [0.0, 0.0]], 0, 2 * n, n);
+    q.quad([[0.0, 0.0], [10.0, 0.0], [12.0, 9.0], [-1.0, 8.0]], 1, n, n);
+    q.quad([[10.0, 0.0], [20.0, 0.0], [21.0, 10.0], [12.0, 9.0]], 2, n, n);
+}
+
+/// An L-shaped facet (three quads): its inner boundary corner is a 270° sector.
+pub fn l_shape(q: &mut Quads, n: usize) {
+    q.quad([[0.0, 0.0], [10.0, 0.0], [10.0, 10.0], [0.0, 10.0]], 0, n, n);
+    q.quad([[10.0, 0.0], [22.0, 0.0], [20.0, 10.0], [10.0, 10.0]], 0, n, n);
+    q.quad([[0.0, 10.0], [10.0, 10.0], [10.0, 20.0], [1.0, 21.0]], 0, n, n);
+}
