@@ -57,6 +57,9 @@ fn degenerate_meshes_are_rejected_naming_the_element_or_node() {
         s3.build(&SharingOptions::default()),
         Err(GeneralMeshError::NonManifoldEdge { nodes: [n[1], n[2]], count: 3 })
     );
+    let nan = SharingOptions { tolerance: f64::NAN, ..Default::default() };
+    assert!(matches!(s.build(&nan), Err(GeneralMeshError::InvalidOptions(_))));
+    assert_eq!(QuadSheet::new().build(&SharingOptions::default()), Err(GeneralMeshError::Empty));
     // A corner index out of range.
     let mut bad = s.clone();
     bad.add_element([n[0], n[1], 99, n[3]], 0);

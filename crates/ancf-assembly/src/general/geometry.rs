@@ -79,6 +79,12 @@ impl<'a> Geometry<'a> {
         if sheet.elements.is_empty() {
             return Err(GeneralMeshError::Empty);
         }
+        if !(options.min_sector_angle > 0.0 && options.min_sector_angle < std::f64::consts::FRAC_PI_4) {
+            return Err(GeneralMeshError::InvalidOptions("min_sector_angle must lie in (0, π/4)"));
+        }
+        if !(options.tolerance > 0.0 && options.tolerance < 1e-3) {
+            return Err(GeneralMeshError::InvalidOptions("tolerance must lie in (0, 1e-3)"));
+        }
         check_indices(sheet)?;
         let first = sheet.nodes[sheet.elements[0].corners[0]].reference;
         let scale = sheet.nodes.iter().map(|n| (n.reference - first).amax()).fold(0.0, f64::max).max(f64::MIN_POSITIVE);

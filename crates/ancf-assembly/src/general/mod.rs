@@ -73,6 +73,9 @@ pub enum GeneralMeshError {
     /// No elements.
     #[error("the sheet has no elements")]
     Empty,
+    /// A tolerance of [`SharingOptions`] out of range.
+    #[error("sharing options: {0}")]
+    InvalidOptions(&'static str),
     /// An element names a node that does not exist, or a node twice.
     #[error("element {element}: corner {corner} is node {node}, which is out of range or repeated")]
     BadCorner {
