@@ -5,6 +5,7 @@
 //! origami check SCENE.toml                       parse and build a scene, print its size and effects
 //! origami new KIND                               print a documented template scene
 //!                                                (plate | simple-fold | miura-ori | pendulum)
+//! origami new fold FILE.fold                     print a documented scene for a FOLD file
 //! ```
 //!
 //! Exit codes: 0 success, 2 invalid input (usage, unreadable or invalid scene: the message names
@@ -52,6 +53,8 @@ usage:
       parse and build the scene without running it; prints DOF counts and effects.
   origami new KIND
       print a documented template scene; KIND is one of: plate, simple-fold, miura-ori, pendulum.
+  origami new fold FILE.fold
+      print a documented scene for a FOLD crease pattern (its sizes, sets, an element size).
   origami help | --help | --version
 
 exit codes: 0 success, 2 invalid input, 1 failed run";
@@ -102,6 +105,9 @@ fn check(args: &[String]) -> Result<String, CliError> {
     if !built.title.is_empty() {
         text += &format!("title: {}\n", built.title);
     }
+    if let Some(fold) = &built.fold {
+        text += &fold.report();
+    }
     text += &format!(
         "DOF: {} total, {} free; {} plate elements, {} crease TSDAs, {} connectors\n",
         s.dof_total(),
@@ -145,6 +151,14 @@ fn check(args: &[String]) -> Result<String, CliError> {
 }
 
 fn new(args: &[String]) -> Result<String, CliError> {
+    if let [kind, file] = args {
+        if kind == "fold" {
+            let skeleton = include_str!("../templates/fold.toml");
+            return origami_scene::fold_template(skeleton, std::path::Path::new(file))
+                .map(|s| s.trim_end().to_string())
+                .map_err(|e| CliError::Input(format!("`new fold {file}`: {e}")));
+        }
+    }
     let [kind] = args else {
         return Err(CliError::Input(format!("`new` needs a kind: {}", templates::KINDS.join(", "))));
     };

@@ -3,7 +3,8 @@
 use crate::error::{Result, SceneError};
 use crate::spec::*;
 use ancf_assembly::{
-    CreaseCoefficient, CreaseConnector, Distribution, Model, RevoluteConnector, SlotRef, System, VectorHistory,
+    CreaseCoefficient, CreaseConnector, Distribution, Model, QuadSheet, RevoluteConnector, SharingOptions, SlotRef,
+    System, VectorHistory,
 };
 use ancf_element::{GaussOrder, PlateSection, PlateSettings, PlateTerms, Vec3};
 use origami_patterns::{PatternMesh, SimpleFoldState};
@@ -242,6 +243,8 @@ pub struct BuiltScene {
     pub crease_connectors: Vec<CreaseTsdaInfo>,
     /// Evaluation counters of the scene-built terms.
     pub counters: Arc<EvaluationCounters>,
+    /// The FOLD pattern (file, frame, mesh), for `kind = "fold"` scenes.
+    pub fold: Option<Arc<FoldPattern>>,
 }
 
 impl BuiltScene {
@@ -338,14 +341,51 @@ pub struct BuildOptions {
 
 /// [`build`] with options (e.g. load-factor scaling for a static solve).
 pub fn build_with(scene: &Scene, options: BuildOptions) -> Result<BuiltScene> {
-    let lambda = options.static_load_factor;
     let n_elements = scene.pattern.element_count();
     if n_elements > MAX_ELEMENTS {
         return Err(SceneError::Build(format!(
             "the mesh would have {n_elements} plate elements; at most {MAX_ELEMENTS} are allowed"
         )));
     }
-    let pattern = match scene.pattern {
+    let pm = match &scene.pattern {
+        PatternSpec::Fold(fp) => fold_sheet(fp)?,
+        other => generated(other)?,
+    };
+    finish(scene, options, pm)
+}
+
+/// The sheet of a FOLD pattern: one general quad per mesh quad, faces joined by J edges one facet
+/// (so no crease there); every other edge between two faces is a crease (M, V, F, U, and a B
+/// between two faces), an edge of one face (B, and both sides of a C) is free.
+fn fold_sheet(fp: &FoldPattern) -> Result<PatternMesh> {
+    let labels = crate::spec::fold_pattern::flat_labels(fp);
+    let facets = fp.facets();
+    let mut sheet = QuadSheet::new();
+    for (n, flat) in fp.mesh.nodes.iter().zip(labels) {
+        let p = n.position;
+        sheet.add_node(flat, Vec3::new(p[0], p[1], p[2]));
+    }
+    for q in &fp.mesh.quads {
+        sheet.add_element(q.nodes, facets[q.face]);
+    }
+    // A folded reference projects each face onto its own plane and averages the shared vertices:
+    // its facets are planar to round-off of the file's coordinates, not of the sheet's size.
+    let options = match fp.reference {
+        FoldReference::Flat => SharingOptions::default(),
+        FoldReference::Folded => SharingOptions { tolerance: FOLDED_SHARING_TOLERANCE, ..SharingOptions::default() },
+    };
+    let mesh = sheet.build(&options).map_err(|e| build_err("pattern.file (sharing the nodes)", e))?;
+    Ok(PatternMesh { mesh, sets: fp.mesh.sets.clone() })
+}
+
+/// Relative geometric tolerance of the node sharing for `reference = "folded"` (the default 1e-9
+/// is kept for flat references and the generated patterns).
+pub const FOLDED_SHARING_TOLERANCE: f64 = 1e-5;
+
+/// The mesh of a generated pattern (plate, simple fold, Miura-ori).
+fn generated(spec: &PatternSpec) -> Result<PatternMesh> {
+    let pattern = match *spec {
+        PatternSpec::Fold(_) => return Err(SceneError::Build("a FOLD pattern is not generated".into())),
         PatternSpec::Plate { size, elements, skew } => origami_patterns::plate(size, elements, skew.to_degrees()),
         PatternSpec::SimpleFold { facet_length, facet_width, fold_angle, elements_per_facet } => {
             origami_patterns::simple_fold(
@@ -355,14 +395,18 @@ pub fn build_with(scene: &Scene, options: BuildOptions) -> Result<BuiltScene> {
                 elements_per_facet,
             )
         }
-        PatternSpec::MiuraOri { .. } => match scene.pattern.miura_parameters() {
+        PatternSpec::MiuraOri { .. } => match spec.miura_parameters() {
             Some(Ok(p)) => origami_patterns::miura_ori(&p),
             Some(Err(e)) => return Err(SceneError::Build(e)),
             None => return Err(SceneError::Build("inconsistent Miura pattern".into())),
         },
     }
     .map_err(|e| build_err("pattern", e))?;
-    let pm = pattern.mesh().map_err(|e| build_err("meshing", e))?;
+    pattern.mesh().map_err(|e| build_err("meshing", e))
+}
+
+fn finish(scene: &Scene, options: BuildOptions, pm: PatternMesh) -> Result<BuiltScene> {
+    let lambda = options.static_load_factor;
 
     // Resolve every node set first (errors name the key and line).
     let supports: Vec<_> =
@@ -601,5 +645,9 @@ pub fn build_with(scene: &Scene, options: BuildOptions) -> Result<BuiltScene> {
         node_sets,
         crease_connectors,
         counters,
+        fold: match &scene.pattern {
+            PatternSpec::Fold(fp) => Some(fp.clone()),
+            _ => None,
+        },
     })
 }

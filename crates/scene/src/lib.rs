@@ -43,19 +43,21 @@
 
 mod build;
 mod error;
+mod fold_template;
 mod raw;
 mod spec;
 pub mod units;
 
 pub use build::{
     build, build_with, BuildOptions, BuiltScene, CounterSnapshot, CreaseTsdaInfo, EvaluationCounters, LawFamily,
-    ResolvedProbe, RunSettings, SceneMomentLaw,
+    ResolvedProbe, RunSettings, SceneMomentLaw, FOLDED_SHARING_TOLERANCE,
 };
 pub use error::{Result, SceneError};
+pub use fold_template::fold_template;
 pub use spec::{
-    parse, ConnectorSpec, CreasesSpec, Effects, IntegratorKind, IntegratorSettings, LoadKind, LoadSpec, MassSpec,
-    MiuraState, NewtonKind, NodeSelection, NodeSet, OutputSettings, PatternSpec, ProbeKind, ProbeSpec, Scene,
-    SheetSpec, SupportSpec, MAX_COUNT, MAX_ELEMENTS, MAX_TABLE_POINTS,
+    parse, parse_in, ConnectorSpec, CreasesSpec, Effects, FoldPattern, FoldReference, IntegratorKind,
+    IntegratorSettings, LoadKind, LoadSpec, MassSpec, MiuraState, NewtonKind, NodeSelection, NodeSet, OutputSettings,
+    PatternSpec, ProbeKind, ProbeSpec, Scene, SheetSpec, SupportSpec, MAX_COUNT, MAX_ELEMENTS, MAX_TABLE_POINTS,
 };
 
 /// Read, validate and build a scene from TOML text in one call.

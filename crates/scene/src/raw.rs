@@ -64,6 +64,12 @@ pub(crate) struct RawPattern {
     pub facet_inclination: V,
     pub height: V,
     pub invert: V,
+    // fold
+    pub file: V,
+    pub frame: V,
+    pub reference: V,
+    pub element_size: V,
+    pub unit: V,
 }
 
 #[derive(Deserialize, Debug)]

@@ -6,8 +6,13 @@ use crate::units::{self, Dimension, UnitError};
 use ancf_assembly::{CreaseCoefficient, Distribution, SupportKind};
 use origami_patterns::{MiuraFoldState, MiuraParameters};
 use std::f64::consts::PI;
+use std::path::Path;
+use std::sync::Arc;
 use toml::{Spanned, Value};
 use tsda::Actuation;
+
+pub(crate) mod fold_pattern;
+pub use fold_pattern::{FoldPattern, FoldReference};
 
 /// Largest number of plate elements a scene may ask for. Checked from the counts in the scene
 /// text, before any geometry is generated: a plate needs ≈ 17 kB (4×4 Gauss points, element
@@ -104,7 +109,7 @@ pub enum MiuraState {
 }
 
 /// The crease pattern and its meshing (SI; angles in rad).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 #[non_exhaustive]
 pub enum PatternSpec {
     /// [`origami_patterns::plate`].
@@ -144,6 +149,8 @@ pub enum PatternSpec {
         /// Elements per facet along `a` and along `b`.
         elements_per_facet: [usize; 2],
     },
+    /// A FOLD file (`kind = "fold"`), read, validated and meshed when the scene is read.
+    Fold(Arc<FoldPattern>),
 }
 
 impl PatternSpec {
@@ -155,6 +162,7 @@ impl PatternSpec {
             PatternSpec::MiuraOri { cells: c, elements_per_facet: e, .. } => {
                 4 * c[0] as u64 * c[1] as u64 * e[0] as u64 * e[1] as u64
             }
+            PatternSpec::Fold(ref f) => f.mesh.quads.len() as u64,
         }
     }
 
@@ -394,7 +402,7 @@ impl Scene {
         let path = path.as_ref();
         let src = std::fs::read_to_string(path)
             .map_err(|e| SceneError::Io { path: path.display().to_string(), message: e.to_string() })?;
-        parse(&src)
+        parse_in(&src, path.parent().unwrap_or(Path::new("")))
     }
 }
 
@@ -403,6 +411,8 @@ impl Scene {
 
 struct Cx<'a> {
     src: &'a str,
+    /// The scene file's folder (relative `pattern.file` paths start there).
+    base: &'a Path,
 }
 
 fn line_of(src: &str, offset: usize) -> usize {
@@ -810,10 +820,10 @@ fn pattern(cx: &Cx, raw: &Spanned<RawPattern>) -> Result<PatternSpec> {
     let r = raw.get_ref();
     let kind = cx.choice(
         "pattern.kind",
-        cx.req("pattern.kind", &r.kind, line, "plate | simple-fold | miura-ori")?,
-        &["plate", "simple-fold", "miura-ori"],
+        cx.req("pattern.kind", &r.kind, line, "plate | simple-fold | miura-ori | fold")?,
+        &["plate", "simple-fold", "miura-ori", "fold"],
     )?;
-    let keys: [(&str, &V); 18] = [
+    let keys: [(&str, &V); 23] = [
         ("kind", &r.kind),
         ("size", &r.size),
         ("elements", &r.elements),
@@ -832,6 +842,11 @@ fn pattern(cx: &Cx, raw: &Spanned<RawPattern>) -> Result<PatternSpec> {
         ("facet_inclination", &r.facet_inclination),
         ("height", &r.height),
         ("invert", &r.invert),
+        ("file", &r.file),
+        ("frame", &r.frame),
+        ("reference", &r.reference),
+        ("element_size", &r.element_size),
+        ("unit", &r.unit),
     ];
     fn need<'v>(cx: &Cx, kind: &str, line: usize, name: &str, v: &'v V) -> Result<&'v Spanned<Value>> {
         cx.req(&format!("pattern.{name}"), v, line, &format!("a `{kind}` pattern needs it"))
@@ -907,6 +922,10 @@ fn pattern(cx: &Cx, raw: &Spanned<RawPattern>) -> Result<PatternSpec> {
                 need(cx, kind, line, "elements_per_facet", &r.elements_per_facet)?,
             )?;
             PatternSpec::SimpleFold { facet_length, facet_width, fold_angle, elements_per_facet }
+        }
+        "fold" => {
+            cx.only("pattern", kind, &keys, &["kind", "file", "frame", "reference", "element_size", "unit"])?;
+            fold_pattern::read(cx, line, r)?
         }
         _ => {
             cx.only(
@@ -1003,11 +1022,13 @@ fn pattern(cx: &Cx, raw: &Spanned<RawPattern>) -> Result<PatternSpec> {
         let key = match kind {
             "plate" => "pattern.elements",
             "miura-ori" => "pattern.cells",
+            "fold" => "pattern.element_size",
             _ => "pattern.elements_per_facet",
         };
         let v = match kind {
             "plate" => &r.elements,
             "miura-ori" => &r.cells,
+            "fold" => &r.element_size,
             _ => &r.elements_per_facet,
         };
         return Err(cx.invalid(
@@ -1251,10 +1272,18 @@ fn integrator(cx: &Cx, raw: &Spanned<RawIntegrator>) -> Result<IntegratorSetting
 /// the fold angle by 1.2e-4, beyond the 1e-4 the validated curves allow).
 pub const DEFAULT_TOLERANCE: f64 = 1e-7;
 
-/// Read and validate a scene from TOML text (see `docs/scene-format.md`).
+/// Read and validate a scene from TOML text (see `docs/scene-format.md`). A relative
+/// `pattern.file` is taken relative to the current directory; [`parse_in`] and
+/// [`Scene::from_file`] take it relative to the scene file's folder.
 pub fn parse(src: &str) -> Result<Scene> {
+    parse_in(src, Path::new(""))
+}
+
+/// [`parse`] for a scene whose file lives in the folder `base`: a relative `pattern.file` (FOLD
+/// patterns) is read from there.
+pub fn parse_in(src: &str, base: &Path) -> Result<Scene> {
     let raw: RawScene = toml::from_str(src).map_err(|e| toml_error(src, &e))?;
-    let cx = Cx { src };
+    let cx = Cx { src, base };
     let title = match &raw.title {
         None => String::new(),
         Some(t) => cx.string("title", t)?.to_string(),

@@ -7,14 +7,12 @@ use origami_scene::{
     build, parse, BuiltScene, IntegratorKind, NodeSelection, PatternSpec, ProbeKind, SceneError, MAX_ELEMENTS,
 };
 
+mod common;
+use common::line_of;
+
 fn data(name: &str) -> String {
     let path = format!("{}/tests/data/{name}", env!("CARGO_MANIFEST_DIR"));
     std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"))
-}
-
-fn line_of(src: &str, needle: &str) -> usize {
-    let pos = src.find(needle).unwrap_or_else(|| panic!("`{needle}` not in the scene"));
-    src[..pos].matches('\n').count() + 1
 }
 
 /// Replace `from` by `to` in the simple-fold scene; return the new text and the line of `to`.
@@ -28,18 +26,7 @@ fn broken(from: &str, to: &str) -> (String, usize) {
 
 /// Parse and build; the error must name `key` and `line` (in the message, too).
 fn expect_error(src: &str, key: &str, line: usize) -> SceneError {
-    let err = match parse(src) {
-        Err(e) => e,
-        Ok(scene) => match build(&scene) {
-            Err(e) => e,
-            Ok(_) => panic!("scene accepted, expected an error about `{key}` at line {line}"),
-        },
-    };
-    let msg = err.to_string();
-    assert_eq!(err.key(), Some(key), "{msg}");
-    assert_eq!(err.line(), Some(line), "{msg}");
-    assert!(msg.contains(key) && msg.contains(&format!("line {line}")), "{msg}");
-    err
+    common::expect_error_in(src, std::path::Path::new(""), key, line)
 }
 
 #[test]

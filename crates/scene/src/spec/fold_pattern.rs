@@ -1,0 +1,276 @@
+//! `[pattern] kind = "fold"`: a FOLD file read, validated, put in its stress-free reference,
+//! converted to metres and meshed while the scene is read, so every problem names its key and line.
+
+use super::{Cx, PatternSpec};
+use crate::error::{Result, SceneError};
+use crate::raw::{RawPattern, V};
+use crate::units::Dimension;
+use fold_format::{Assignment, Fold, FoldError, Frame, InputDimension, Summary};
+use origami_patterns::fold_mesh::{self, FoldMesh, FoldMeshError};
+use std::path::PathBuf;
+use std::sync::Arc;
+use toml::{Spanned, Value};
+
+/// Which geometry of the FOLD frame is stress-free (`pattern.reference`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FoldReference {
+    /// `"flat"`: the pattern as drawn, projected onto its best-fit plane; every crease rests at 0.
+    Flat,
+    /// `"folded"`: the frame's 3D coordinates, each face projected onto its own plane; rest angles
+    /// from that geometry.
+    Folded,
+}
+
+impl FoldReference {
+    /// The scene spelling.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            FoldReference::Flat => "flat",
+            FoldReference::Folded => "folded",
+        }
+    }
+}
+
+/// A FOLD pattern as the scene read it: the validated frame and its mesh (positions in metres).
+#[derive(Clone, Debug, PartialEq)]
+pub struct FoldPattern {
+    /// The FOLD file, resolved against the scene file's folder.
+    pub file: PathBuf,
+    /// Frame index (0 = the top level, i = `file_frames[i - 1]`).
+    pub frame_index: usize,
+    /// The stress-free reference.
+    pub reference: FoldReference,
+    /// Largest element side along a FOLD edge (m).
+    pub element_size: f64,
+    /// Length of one file unit (m): `pattern.unit`, else the frame's `frame_unit`.
+    pub metres_per_unit: f64,
+    /// The validated frame (file units).
+    pub frame: Frame,
+    /// The mesh of the reference geometry, in metres (node indices are the model's).
+    pub mesh: FoldMesh,
+}
+
+impl FoldPattern {
+    /// The frame's counts (faces by size, edges by assignment, vertex degrees).
+    pub fn summary(&self) -> Summary {
+        self.frame.summary()
+    }
+
+    /// Facet of every FOLD face: faces joined by J edges are one facet (numbered in face order).
+    pub fn facets(&self) -> Vec<usize> {
+        let n = self.frame.faces().len();
+        let mut parent: Vec<usize> = (0..n).collect();
+        fn root(parent: &mut [usize], mut i: usize) -> usize {
+            while parent[i] != i {
+                parent[i] = parent[parent[i]];
+                i = parent[i];
+            }
+            i
+        }
+        for edge in self.mesh.edges.iter().filter(|e| e.assignment == Assignment::Join) {
+            if let [a, b] = edge.sides.as_slice() {
+                let (ra, rb) = (root(&mut parent, a.face), root(&mut parent, b.face));
+                parent[ra.max(rb)] = ra.min(rb);
+            }
+        }
+        let mut id = vec![usize::MAX; n];
+        let mut facets = Vec::with_capacity(n);
+        let mut next = 0;
+        for f in 0..n {
+            let r = root(&mut parent, f);
+            if id[r] == usize::MAX {
+                id[r] = next;
+                next += 1;
+            }
+            facets.push(id[r]);
+        }
+        facets
+    }
+
+    /// The `origami check` lines of the pattern: file, faces by polygon size, creases by
+    /// assignment, vertex degrees, mesh size.
+    pub fn report(&self) -> String {
+        let s = self.summary();
+        let polygon = |n: usize| match n {
+            3 => "triangles".to_string(),
+            4 => "quads".to_string(),
+            5 => "pentagons".to_string(),
+            6 => "hexagons".to_string(),
+            n => format!("{n}-gons"),
+        };
+        let sizes: Vec<String> = s.faces_by_size.iter().map(|(n, c)| format!("{c} {}", polygon(*n))).collect();
+        let count = |a: Assignment| s.edges_assigned(a);
+        let creases = [Assignment::Mountain, Assignment::Valley, Assignment::Flat, Assignment::Unassigned];
+        let crease_total: usize = creases.iter().map(|&a| count(a)).sum();
+        let crease_text: Vec<String> = creases.iter().map(|&a| format!("{} {}", count(a), a.letter())).collect();
+        let mut text = format!(
+            "pattern: FOLD {}, frame {}, reference {}, 1 file unit = {} m, element size {} m\n",
+            self.file.display(),
+            self.frame_index,
+            self.reference.as_str(),
+            short(self.metres_per_unit),
+            short(self.element_size)
+        );
+        text += &format!("faces: {} ({}); {} facets\n", s.faces, sizes.join(", "), distinct(&self.facets()));
+        text += &format!(
+            "creases: {crease_total} ({}); boundary {} B, cuts {} C, joins {} J\n",
+            crease_text.join(", "),
+            count(Assignment::Boundary),
+            count(Assignment::Cut),
+            count(Assignment::Join)
+        );
+        text += &format!(
+            "vertex degree: max {} (interior max {}); {} vertices, {} FOLD warning(s)\n",
+            s.max_vertex_degree, s.max_interior_degree, s.vertices, s.warnings
+        );
+        text += &format!("mesh: {} plate elements, {} nodes\n", self.mesh.quads.len(), self.mesh.nodes.len());
+        text
+    }
+}
+
+/// Six significant digits, without float noise (`7e-5`, `0.001`).
+fn short(x: f64) -> String {
+    format!("{x:.5e}").parse::<f64>().map_or_else(|_| x.to_string(), |v| v.to_string())
+}
+
+fn distinct(ids: &[usize]) -> usize {
+    ids.iter().max().map_or(0, |m| m + 1)
+}
+
+/// Read the `fold` keys of `[pattern]` (at `line`) and build the pattern.
+pub(super) fn read(cx: &Cx, line: usize, r: &RawPattern) -> Result<PatternSpec> {
+    fn need<'v>(cx: &Cx, line: usize, name: &str, v: &'v V) -> Result<&'v Spanned<Value>> {
+        cx.req(&format!("pattern.{name}"), v, line, "a `fold` pattern needs it")
+    }
+    let file_v = need(cx, line, "file", &r.file)?;
+    let file_line = cx.line(file_v);
+    let given = cx.string("pattern.file", file_v)?;
+    if given.is_empty() {
+        return Err(cx.invalid("pattern.file", file_line, "must name a FOLD file"));
+    }
+    let file = cx.base.join(given);
+    let shown = file.display().to_string();
+    let bad_file = |e: &dyn std::fmt::Display| cx.invalid("pattern.file", file_line, format!("{shown}: {e}"));
+    let fold = Fold::from_path(&file).map_err(|e| bad_file(&e))?;
+
+    let (frame_index, frame_line) = match &r.frame {
+        None => (0, line),
+        Some(v) => (cx.integer("pattern.frame", cx.line(v), v.get_ref(), 0, 1_000_000)?, cx.line(v)),
+    };
+    let frame = fold.frame(frame_index).map_err(|e| match e {
+        FoldError::NoSuchFrame { .. } => cx.invalid("pattern.frame", frame_line, format!("{shown}: {e}")),
+        e => bad_file(&e),
+    })?;
+
+    let reference = match &r.reference {
+        None => FoldReference::Flat,
+        Some(v) => match cx.choice("pattern.reference", v, &["flat", "folded", "fold-angles"])? {
+            "flat" => FoldReference::Flat,
+            "folded" => FoldReference::Folded,
+            _ => {
+                return Err(cx.invalid(
+                    "pattern.reference",
+                    cx.line(v),
+                    "\"fold-angles\" (the flat pattern folded rigidly by edges_foldAngle) is not yet supported; \
+                     use \"flat\" or \"folded\"",
+                ))
+            }
+        },
+    };
+
+    let metres_per_unit = match (&r.unit, frame.metres_per_unit()) {
+        (Some(v), _) => cx.positive("pattern.unit", v, Dimension::LENGTH)?,
+        (None, Some(m)) => m,
+        (None, None) => {
+            return Err(SceneError::Missing {
+                key: "pattern.unit".into(),
+                line,
+                reason: format!(
+                "{shown} has frame_unit \"{}\", which is no length: say what one file unit is, e.g. unit = \"1 mm\"",
+                frame.unit().as_str()
+            ),
+            })
+        }
+    };
+
+    let size_v = need(cx, line, "element_size", &r.element_size)?;
+    let element_size = cx.positive("pattern.element_size", size_v, Dimension::LENGTH)?;
+    let size_line = cx.line(size_v);
+
+    let positions = match reference {
+        FoldReference::Flat => fold_mesh::flat_reference(&frame, &shown),
+        FoldReference::Folded => fold_mesh::folded_reference(&frame, &shown),
+    };
+    let positions = positions.map_err(|e| match e {
+        FoldMeshError::NotFlat { .. } => cx.invalid(
+            "pattern.reference",
+            r.reference.as_ref().map_or(line, |v| cx.line(v)),
+            format!("{e} (a folded form needs reference = \"folded\")"),
+        ),
+        e => bad_file(&e),
+    })?;
+    let positions: Vec<[f64; 3]> = positions.iter().map(|p| p.map(|x| x * metres_per_unit)).collect();
+    if let Some(v) = positions.iter().position(|p| !p.iter().all(|x| x.is_finite())) {
+        return Err(cx.invalid("pattern.unit", line, format!("vertex {v} is not finite in metres")));
+    }
+
+    // Every element side along a FOLD edge, spoke or diagonal is at most element_size, so a face of
+    // area A needs at least A / element_size² elements: refuse before meshing what cannot fit.
+    let area: f64 = (0..frame.faces().len()).map(|f| polygon_area(&frame.faces()[f], &positions)).sum();
+    let lower = area / (element_size * element_size);
+    if lower.is_nan() || lower > crate::MAX_ELEMENTS as f64 {
+        return Err(cx.invalid(
+            "pattern.element_size",
+            size_line,
+            format!(
+                "the sheet's area {area:.4e} m² needs at least {lower:.0} elements of this size; at most {} \
+                 are allowed",
+                crate::MAX_ELEMENTS
+            ),
+        ));
+    }
+    let mesh = fold_mesh::mesh_frame(&frame, &positions, element_size, &shown).map_err(|e| match e {
+        FoldMeshError::ElementSize { .. } | FoldMeshError::TooManyNodes { .. } => {
+            cx.invalid("pattern.element_size", size_line, e.to_string())
+        }
+        e => bad_file(&e),
+    })?;
+    Ok(PatternSpec::Fold(Arc::new(FoldPattern {
+        file,
+        frame_index,
+        reference,
+        element_size,
+        metres_per_unit,
+        frame,
+        mesh,
+    })))
+}
+
+/// Area of a planar polygon (Newell's vector).
+fn polygon_area(face: &[usize], x: &[[f64; 3]]) -> f64 {
+    let mut n = [0.0; 3];
+    for (k, &a) in face.iter().enumerate() {
+        let (p, q) = (x[a], x[face[(k + 1) % face.len()]]);
+        n[0] += (p[1] - q[1]) * (p[2] + q[2]);
+        n[1] += (p[2] - q[2]) * (p[0] + q[0]);
+        n[2] += (p[0] - q[0]) * (p[1] + q[1]);
+    }
+    0.5 * (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt()
+}
+
+/// Flat-pattern labels of the mesh nodes (output and `near` lookups; not used by the sharing
+/// rules): x, y of 2D files; the sheet plane's in-plane coordinates of a flat 3D reference; x, y
+/// of a folded reference.
+pub(crate) fn flat_labels(p: &FoldPattern) -> Vec<[f64; 2]> {
+    let plane = (p.reference == FoldReference::Flat && p.frame.input_dimension() != InputDimension::Two)
+        .then(|| p.frame.sheet_plane())
+        .flatten();
+    p.mesh
+        .nodes
+        .iter()
+        .map(|n| match &plane {
+            Some(plane) => plane.in_plane(n.position),
+            None => [n.position[0], n.position[1]],
+        })
+        .collect()
+}
