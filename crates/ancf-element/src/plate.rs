@@ -6,11 +6,24 @@
 //! an orthonormal material frame (this *is* `J_o⁻¹` restricted to the tangent plane), the
 //! volume weight `w_g · |J_o| · t`, and the reference curvature. Evaluation then needs only dot and
 //! cross products of current vectors, so the energy is objective and zero for any reference shape.
+//!
+//! Where things are: `gauss_point` holds the per-Gauss-point reference data (including the 5×12
+//! matrix `A_g` with `u = (r_x, r_y, ρ₁, ρ₂, ρ₃) = (A_g ⊗ I₃) e`) and the current kinematics;
+//! `hessian` the Hessian `H_g` of the Gauss-point energy density in `u`; `tangent` the assembly
+//! `K = Σ_g W_g (A_g ⊗ I₃)ᵀ H_g (A_g ⊗ I₃)`; this file the section law, the element, and the energy
+//! and internal force (Eqs. 6, 9).
+
+mod gauss_point;
+mod hessian;
+mod tangent;
 
 use crate::quadrature::GaussOrder;
 use crate::shape::{ShapeValues, SLOTS};
 use crate::{ElasticEnergy, Element, ElementError, SlotKind, Vec3};
-use nalgebra::Matrix3;
+use gauss_point::{dot12, GaussPoint, PointState};
+use hessian::density_hessian;
+use nalgebra::{Matrix3, Vector3};
+use tangent::TangentAccumulator;
 
 /// Number of scalar DOF of one plate (12 slots × 3).
 pub const PLATE_DOF: usize = 3 * SLOTS;
@@ -96,22 +109,6 @@ pub struct PlateSettings {
     pub quadrature: GaussOrder,
 }
 
-/// Reference data of one Gauss point (design note §4.3, Appendix B).
-#[derive(Clone, Debug)]
-struct GaussPoint {
-    /// `w_g · a · b · |J_o| · t`: reference volume represented by the point.
-    weight: f64,
-    sx: [f64; SLOTS],
-    sy: [f64; SLOTS],
-    /// Material-frame first derivatives `d₁ = P₁₁ s_x`, `d₂ = P₁₂ s_x + P₂₂ s_y`.
-    d1: [f64; SLOTS],
-    d2: [f64; SLOTS],
-    /// Material-frame curvature operators (Voigt rows K₁₁, K₂₂, 2K₁₂ of `Pᵀ b P`).
-    chi: [[f64; SLOTS]; 3],
-    /// Reference curvature `κ_o` (zero for flat facets).
-    reference_curvature: [f64; 3],
-}
-
 /// One ANCF thin-plate element: straight size `a × b`, stress-free reference `e_o`.
 #[derive(Clone, Debug)]
 pub struct ThinPlate {
@@ -126,27 +123,6 @@ pub struct ThinPlate {
     /// Scalar consistent mass `ρ ∫ s_k s_l dV_o` (Eq. 5).
     mass: [[f64; SLOTS]; SLOTS],
     reference_area: f64,
-}
-
-/// Per-Gauss-point current kinematics shared by energy, force and tangent.
-struct PointState {
-    f1: Vec3,
-    f2: Vec3,
-    strain: [f64; 3],
-    rx: Vec3,
-    ry: Vec3,
-    normal_norm: f64,
-    unit_normal: Vec3,
-    rho: [Vec3; 3],
-    curvature: [f64; 3],
-}
-
-fn dot12(c: &[f64; SLOTS], e: &[Vec3]) -> Vec3 {
-    let mut v = Vec3::zeros();
-    for k in 0..SLOTS {
-        v += c[k] * e[k];
-    }
-    v
 }
 
 impl ThinPlate {
@@ -176,47 +152,8 @@ impl ThinPlate {
             PlateSection::new(section.youngs_modulus, section.poisson_ratio, section.thickness, section.density)?;
         let t = section.thickness;
         let mut gauss = Vec::with_capacity(settings.quadrature.points().pow(2));
-        for (xi, eta, w) in settings.quadrature.square() {
-            let sv = ShapeValues::at(xi, eta, a, b);
-            // J_o columns: reference gradients X_x, X_y; |J_o| = |X_x × X_y|.
-            let xx = dot12(&sv.sx, reference);
-            let xy = dot12(&sv.sy, reference);
-            let n = xx.cross(&xy);
-            let j0 = n.norm();
-            let scale = xx.norm() * xy.norm();
-            if !(j0 > 1e-10 * scale && scale > 0.0 && j0.is_finite()) {
-                return Err(ElementError::DegenerateReference(format!(
-                    "zero reference area at local point ({xi:.3}, {eta:.3}): |X_x × X_y| = {j0:e}"
-                )));
-            }
-            let nh = n / j0;
-            // Orthonormal material frame: a1 along X_x, a2 = N̂ × a1; [X_x X_y] = [a1 a2] T.
-            let a1 = xx / xx.norm();
-            let a2 = nh.cross(&a1);
-            let (t11, t12, t22) = (a1.dot(&xx), a1.dot(&xy), a2.dot(&xy));
-            // P = T⁻¹ (upper triangular): the seed's J_o⁻¹ (Eq. 4, corrected) in the local basis.
-            let (p11, p12, p22) = (1.0 / t11, -t12 / (t11 * t22), 1.0 / t22);
-            let mut gp = GaussPoint {
-                weight: w * a * b * j0 * t,
-                sx: sv.sx,
-                sy: sv.sy,
-                d1: [0.0; SLOTS],
-                d2: [0.0; SLOTS],
-                chi: [[0.0; SLOTS]; 3],
-                reference_curvature: [0.0; 3],
-            };
-            for k in 0..SLOTS {
-                gp.d1[k] = p11 * sv.sx[k];
-                gp.d2[k] = p12 * sv.sx[k] + p22 * sv.sy[k];
-                // κ_loc = Pᵀ b P in Voigt form (corrected Eq. 8).
-                gp.chi[0][k] = p11 * p11 * sv.sxx[k];
-                gp.chi[1][k] = p12 * p12 * sv.sxx[k] + 2.0 * p12 * p22 * sv.sxy[k] + p22 * p22 * sv.syy[k];
-                gp.chi[2][k] = 2.0 * p11 * p12 * sv.sxx[k] + 2.0 * p11 * p22 * sv.sxy[k];
-            }
-            for i in 0..3 {
-                gp.reference_curvature[i] = dot12(&gp.chi[i], reference).dot(&nh);
-            }
-            gauss.push(gp);
+        for point in settings.quadrature.square() {
+            gauss.push(GaussPoint::new(point, (a, b, t), reference)?);
         }
         // Mass (Eq. 5): s_k s_l has degree ≤ 6 per direction, so 4×4 Gauss is exact for any
         // parallelogram reference (constant |J_o|); a finer element rule is used if requested.
@@ -297,37 +234,6 @@ impl ThinPlate {
         self.gauss.len()
     }
 
-    fn point_state(gp: &GaussPoint, e: &[Vec3], bending: bool) -> PointState {
-        let f1 = dot12(&gp.d1, e);
-        let f2 = dot12(&gp.d2, e);
-        // Green–Lagrange strain in the material frame (Eq. 4, corrected): ε = ½(FᵀF − I), F = [r_x r_y] P.
-        let strain = [0.5 * (f1.dot(&f1) - 1.0), 0.5 * (f2.dot(&f2) - 1.0), f1.dot(&f2)];
-        let mut s = PointState {
-            f1,
-            f2,
-            strain,
-            rx: Vec3::zeros(),
-            ry: Vec3::zeros(),
-            normal_norm: 1.0,
-            unit_normal: Vec3::z(),
-            rho: [Vec3::zeros(); 3],
-            curvature: [0.0; 3],
-        };
-        if bending {
-            s.rx = dot12(&gp.sx, e);
-            s.ry = dot12(&gp.sy, e);
-            let n = s.rx.cross(&s.ry);
-            s.normal_norm = n.norm();
-            s.unit_normal = n / s.normal_norm;
-            for i in 0..3 {
-                s.rho[i] = dot12(&gp.chi[i], e);
-                // κ = change of the second fundamental form in the material frame (Eq. 8, corrected).
-                s.curvature[i] = s.rho[i].dot(&s.unit_normal) - gp.reference_curvature[i];
-            }
-        }
-        s
-    }
-
     /// Energy, and optionally its gradient and Hessian, for the given terms. `force` (12 slots) and
     /// `tangent` (36×36 row-major) are overwritten when given. Allocates nothing.
     pub fn evaluate(
@@ -335,150 +241,67 @@ impl ThinPlate {
         e: &[Vec3],
         terms: PlateTerms,
         mut force: Option<&mut [Vec3]>,
-        mut tangent: Option<&mut [f64]>,
+        tangent: Option<&mut [f64]>,
     ) -> ElasticEnergy {
         debug_assert!(e.len() == SLOTS);
         if let Some(f) = force.as_deref_mut() {
             f[..SLOTS].iter_mut().for_each(|v| *v = Vec3::zeros());
         }
-        if let Some(k) = tangent.as_deref_mut() {
-            k[..PLATE_DOF * PLATE_DOF].iter_mut().for_each(|v| *v = 0.0);
-        }
+        let mut stiffness = tangent.is_some().then(TangentAccumulator::new);
         let (ee, ek) = (&self.membrane_matrix, &self.bending_matrix);
         let mut energy = ElasticEnergy::default();
         for gp in &self.gauss {
             let w = gp.weight;
-            let st = Self::point_state(gp, e, terms.bending);
-            let eps = nalgebra::Vector3::from(st.strain);
+            let st = gp.state(e, terms.bending);
+            let eps = Vector3::from(st.strain);
             let sig = ee * eps; // 2nd Piola–Kirchhoff stress (per volume)
-            let kap = nalgebra::Vector3::from(st.curvature);
+            let kap = Vector3::from(st.curvature);
             let mu = ek * kap; // moment per volume
-                               // Eq. 6 in material-frame Voigt form.
+
+            // Eq. 6 in material-frame Voigt form.
             if terms.membrane {
                 energy.membrane += 0.5 * w * eps.dot(&sig);
             }
             if terms.bending {
                 energy.bending += 0.5 * w * kap.dot(&mu);
             }
-            if force.is_none() && tangent.is_none() {
-                continue;
-            }
-            let nh = st.unit_normal;
-            let inv_nn = 1.0 / st.normal_norm;
-            // w_i = (I − n̂n̂ᵀ) ρ_i / |n| (design note §4.5)
-            let wv = |v: &Vec3| (v - nh * v.dot(&nh)) * inv_nn;
-            let rho_mu = st.rho[0] * mu[0] + st.rho[1] * mu[1] + st.rho[2] * mu[2];
-            let w_mu = wv(&rho_mu);
-            let chi_mu = |k: usize| mu[0] * gp.chi[0][k] + mu[1] * gp.chi[1][k] + mu[2] * gp.chi[2][k];
             if let Some(f) = force.as_deref_mut() {
-                let ry_w = st.ry.cross(&w_mu);
-                let w_rx = w_mu.cross(&st.rx);
-                for k in 0..SLOTS {
-                    let mut fk = Vec3::zeros();
-                    if terms.membrane {
-                        fk += (sig[0] * gp.d1[k] + sig[2] * gp.d2[k]) * st.f1
-                            + (sig[2] * gp.d1[k] + sig[1] * gp.d2[k]) * st.f2;
-                    }
-                    if terms.bending {
-                        fk += chi_mu(k) * nh + gp.sx[k] * ry_w + gp.sy[k] * w_rx;
-                    }
-                    f[k] += w * fk;
-                }
+                Self::add_force(gp, &st, (&sig, &mu), terms, f);
             }
-            let Some(kt) = tangent.as_deref_mut() else { continue };
-            // Strain variations ∂ε_i/∂E_k (rows 0..3) and ∂κ_i/∂E_k (rows 3..6), and D·B.
-            let mut bvec = [[Vec3::zeros(); 6]; SLOTS];
-            let mut dbvec = [[Vec3::zeros(); 6]; SLOTS];
-            let w_i = [wv(&st.rho[0]), wv(&st.rho[1]), wv(&st.rho[2])];
-            let p_i = [st.ry.cross(&w_i[0]), st.ry.cross(&w_i[1]), st.ry.cross(&w_i[2])];
-            let q_i = [w_i[0].cross(&st.rx), w_i[1].cross(&st.rx), w_i[2].cross(&st.rx)];
-            for k in 0..SLOTS {
-                let bk = &mut bvec[k];
-                if terms.membrane {
-                    bk[0] = gp.d1[k] * st.f1;
-                    bk[1] = gp.d2[k] * st.f2;
-                    bk[2] = gp.d1[k] * st.f2 + gp.d2[k] * st.f1;
-                }
-                if terms.bending {
-                    for i in 0..3 {
-                        bk[3 + i] = gp.chi[i][k] * nh + gp.sx[k] * p_i[i] + gp.sy[k] * q_i[i];
-                    }
-                }
-                for i in 0..3 {
-                    dbvec[k][i] = ee[(i, 0)] * bk[0] + ee[(i, 1)] * bk[1] + ee[(i, 2)] * bk[2];
-                    dbvec[k][3 + i] = ek[(i, 0)] * bk[3] + ek[(i, 1)] * bk[4] + ek[(i, 2)] * bk[5];
-                }
-            }
-            // Geometric-stiffness ingredients (bending part contracted with the moments).
-            let mut hxx = Matrix3::zeros();
-            let mut hxy = Matrix3::zeros();
-            let mut hyy = Matrix3::zeros();
-            let mut nx = Matrix3::zeros();
-            let mut ny = Matrix3::zeros();
-            let mut skew_w = Matrix3::zeros();
-            if terms.bending {
-                let pi = (Matrix3::identity() - nh * nh.transpose()) * inv_nn;
-                let ax = -st.ry.cross_matrix(); // ∂n/∂r_x
-                let ay = st.rx.cross_matrix(); // ∂n/∂r_y
-                nx = pi * ax;
-                ny = pi * ay;
-                let rn = rho_mu.dot(&nh);
-                let hn = (-rho_mu * nh.transpose()
-                    - nh * rho_mu.transpose()
-                    - rn * (Matrix3::identity() - 3.0 * nh * nh.transpose()))
-                    * (inv_nn * inv_nn);
-                hxx = ax.transpose() * hn * ax;
-                hxy = ax.transpose() * hn * ay;
-                hyy = ay.transpose() * hn * ay;
-                skew_w = w_mu.cross_matrix();
-            }
-            for k in 0..SLOTS {
-                let ck = chi_mu(k);
-                let nk = gp.sx[k] * nx + gp.sy[k] * ny;
-                for l in k..SLOTS {
-                    let mut blk = Matrix3::zeros();
-                    let rows = if terms.membrane { 0 } else { 3 }..if terms.bending { 6 } else { 3 };
-                    for i in rows {
-                        blk += bvec[k][i] * dbvec[l][i].transpose();
-                    }
-                    if terms.membrane {
-                        let g = sig[0] * gp.d1[k] * gp.d1[l]
-                            + sig[1] * gp.d2[k] * gp.d2[l]
-                            + sig[2] * (gp.d1[k] * gp.d2[l] + gp.d2[k] * gp.d1[l]);
-                        blk[(0, 0)] += g;
-                        blk[(1, 1)] += g;
-                        blk[(2, 2)] += g;
-                    }
-                    if terms.bending {
-                        let cl = chi_mu(l);
-                        let nl = gp.sx[l] * nx + gp.sy[l] * ny;
-                        let (sxk, syk, sxl, syl) = (gp.sx[k], gp.sy[k], gp.sx[l], gp.sy[l]);
-                        blk += ck * nl + cl * nk.transpose();
-                        blk +=
-                            (sxk * sxl) * hxx + (sxk * syl) * hxy + (syk * sxl) * hxy.transpose() + (syk * syl) * hyy;
-                        blk -= (sxk * syl - syk * sxl) * skew_w;
-                    }
-                    for c in 0..3 {
-                        for d in 0..3 {
-                            kt[(3 * k + c) * PLATE_DOF + 3 * l + d] += w * blk[(c, d)];
-                        }
-                    }
-                }
+            if let Some(acc) = stiffness.as_mut() {
+                acc.add(&gp.a, &density_hessian(gp, &st, (&sig, &mu), (ee, ek), terms));
             }
         }
-        if let Some(kt) = tangent {
-            // Mirror the upper block triangle: block (l, k) = block (k, l)ᵀ.
-            for k in 0..SLOTS {
-                for l in (k + 1)..SLOTS {
-                    for c in 0..3 {
-                        for d in 0..3 {
-                            kt[(3 * l + d) * PLATE_DOF + 3 * k + c] = kt[(3 * k + c) * PLATE_DOF + 3 * l + d];
-                        }
-                    }
-                }
-            }
+        if let (Some(acc), Some(kt)) = (stiffness, tangent) {
+            acc.write(kt);
         }
         energy
+    }
+
+    /// Adds one Gauss point's share `W_g (A_g ⊗ I₃)ᵀ ∂W/∂u` of the internal force `F = ∂U/∂e`
+    /// (Eq. 9 with `Q_s = −F`; design note §4.5), the membrane part written through `d₁, d₂`.
+    fn add_force(
+        gp: &GaussPoint,
+        st: &PointState,
+        (sig, mu): (&Vector3<f64>, &Vector3<f64>),
+        terms: PlateTerms,
+        f: &mut [Vec3],
+    ) {
+        let nh = st.unit_normal;
+        let w_mu = st.tangential(&st.rho_mu(mu));
+        let ry_w = st.ry.cross(&w_mu);
+        let w_rx = w_mu.cross(&st.rx);
+        for k in 0..SLOTS {
+            let mut fk = Vec3::zeros();
+            if terms.membrane {
+                fk += (sig[0] * gp.d1[k] + sig[2] * gp.d2[k]) * st.f1 + (sig[2] * gp.d1[k] + sig[1] * gp.d2[k]) * st.f2;
+            }
+            if terms.bending {
+                let chi_mu = mu[0] * gp.chi(0)[k] + mu[1] * gp.chi(1)[k] + mu[2] * gp.chi(2)[k];
+                fk += chi_mu * nh + gp.sx()[k] * ry_w + gp.sy()[k] * w_rx;
+            }
+            f[k] += gp.weight * fk;
+        }
     }
 }
 

@@ -4,6 +4,8 @@ use crate::finite_difference_tangent;
 use approx::assert_relative_eq;
 use nalgebra::{DMatrix, Rotation3, Unit};
 
+mod reference;
+
 fn pet() -> PlateSection {
     PlateSection::new(7090.0, 0.187, 0.127, 1.384e-9).unwrap()
 }
