@@ -1,6 +1,6 @@
 //! `origami run`: integrate a scene and stream its results to disk.
 
-use crate::output::{self, Csv, Frame};
+use crate::output::{self, Csv, Frame, Series};
 use crate::CliError;
 use ancf_assembly::{Output, System, Workspace};
 use ancf_element::ElasticEnergy;
@@ -17,6 +17,8 @@ use solver::{Evaluation, Pattern, Request, SecondOrderSystem, SolverError, Syste
 use std::io::IsTerminal;
 use std::ops::ControlFlow;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 /// Options of `origami run`.
@@ -172,7 +174,160 @@ impl Integrator for Counting<'_> {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Recording: probes, energies, frames.
+// Recording: probes, energies, frames — on a writer thread beside the integration.
+
+/// Bytes of state copies the queue to the writer thread may hold.
+const QUEUE_BYTES: usize = 4 << 20;
+/// States are handed over in batches (fewer wake-ups of the writer): up to this many bytes or
+/// states, or whatever accumulated within [`BATCH_TIME`].
+const BATCH_BYTES: usize = 64 << 10;
+const BATCH_STATES: usize = 32;
+const BATCH_TIME: Duration = Duration::from_millis(50);
+
+/// One accepted state: time (or load factor), free positions, free velocities.
+type State = (f64, Vec<f64>, Vec<f64>);
+
+enum ToWriter {
+    States(Vec<State>),
+    Finish,
+}
+
+/// What the writer thread reports when the run ends (summary.json fields).
+#[derive(Default)]
+struct Recorded {
+    balance: BalanceMonitor,
+    probe_rows: usize,
+    energy_rows: usize,
+    frames: usize,
+    /// The writer thread's busy time (energies, frame fields, files) and the files' part of it.
+    busy: Duration,
+    files: Duration,
+}
+
+type WriterResult = (Recorded, Result<()>);
+
+/// Records accepted states on a writer thread: the integration hands over a copy of each state and
+/// goes on while the energies, probes and frames of the states before it are computed and written, in
+/// order and with the same arithmetic as in line. The queue is bounded ([`QUEUE_BYTES`]): the
+/// integration waits when the writer falls behind. [`Recorder::finish`] drains it and flushes
+/// every file; an error of the writer comes back from a later [`Recorder::record`] or from
+/// `finish`.
+struct Recorder {
+    queue: Option<std::sync::mpsc::SyncSender<ToWriter>>,
+    worker: Option<std::thread::JoinHandle<WriterResult>>,
+    pending: Vec<State>,
+    batch: usize,
+    last_sent: Instant,
+    vtk: bool,
+    /// Time the integration spent on output: copying states, waiting for a full queue and for the
+    /// writer to finish.
+    output_time: Duration,
+    recorded: Recorded,
+}
+
+impl Recorder {
+    fn new(built: &Arc<BuiltScene>, dir: &Path, static_run: bool) -> Result<Self> {
+        let state_bytes = 16 * built.system.dof_free().max(1);
+        let batch = (BATCH_BYTES / state_bytes).clamp(1, BATCH_STATES);
+        let depth = (QUEUE_BYTES / (batch * state_bytes)).clamp(2, 64);
+        let (queue, batches) = std::sync::mpsc::sync_channel::<ToWriter>(depth);
+        let (ready_tx, ready) = std::sync::mpsc::sync_channel::<Result<()>>(1);
+        let vtk = built.settings.output.vtk;
+        let (built, dir) = (Arc::clone(built), dir.to_path_buf());
+        let worker = std::thread::Builder::new()
+            .name("origami-output".into())
+            .spawn(move || -> WriterResult {
+                let mut rec = match Recording::new(&built, &dir, static_run) {
+                    Ok(rec) => rec,
+                    Err(e) => {
+                        let _ = ready_tx.send(Err(e));
+                        return (Recorded::default(), Ok(()));
+                    }
+                };
+                let _ = ready_tx.send(Ok(()));
+                // Until `Finish`, an error, or the integration side is gone.
+                let mut result = Ok(());
+                'run: for message in batches.iter() {
+                    let ToWriter::States(states) = message else { break };
+                    for (t, q, v) in states {
+                        if let Err(e) = rec.record(t, &q, &v) {
+                            result = Err(e);
+                            break 'run;
+                        }
+                    }
+                }
+                let finished = rec.finish();
+                (rec.recorded(), result.and(finished))
+            })
+            .context("cannot start the output thread")?;
+        ready.recv().context("the output thread stopped")??;
+        Ok(Recorder {
+            queue: Some(queue),
+            worker: Some(worker),
+            pending: Vec::with_capacity(batch),
+            batch,
+            last_sent: Instant::now(),
+            vtk,
+            output_time: Duration::ZERO,
+            recorded: Recorded::default(),
+        })
+    }
+
+    /// Hand one accepted state to the writer thread.
+    fn record(&mut self, t: f64, q: &[f64], v: &[f64]) -> Result<()> {
+        let start = Instant::now();
+        self.pending.push((t, q.to_vec(), v.to_vec()));
+        let interrupted = INTERRUPTED.load(Ordering::SeqCst);
+        let sent = if self.pending.len() >= self.batch || self.last_sent.elapsed() >= BATCH_TIME || interrupted {
+            self.send()
+        } else {
+            Ok(())
+        };
+        self.output_time += start.elapsed();
+        if sent.is_err() {
+            // The writer stopped on an error: report it.
+            return self.finish();
+        }
+        if interrupted {
+            return Err(Interrupted.into());
+        }
+        Ok(())
+    }
+
+    fn send(&mut self) -> std::result::Result<(), ()> {
+        self.last_sent = Instant::now();
+        if self.pending.is_empty() {
+            return Ok(());
+        }
+        let states = std::mem::replace(&mut self.pending, Vec::with_capacity(self.batch));
+        match &self.queue {
+            Some(queue) => queue.send(ToWriter::States(states)).map_err(|_| ()),
+            None => Err(()),
+        }
+    }
+
+    /// Wait until the writer has recorded every state handed over, written the last one as a frame
+    /// and flushed every file (at the end of every run, completed, failed or interrupted).
+    fn finish(&mut self) -> Result<()> {
+        let start = Instant::now();
+        if self.send().is_ok() {
+            if let Some(queue) = self.queue.take() {
+                let _ = queue.send(ToWriter::Finish);
+            }
+        }
+        self.queue = None;
+        let r = match self.worker.take().map(|w| w.join()) {
+            None => Ok(()),
+            Some(Ok((recorded, r))) => {
+                self.recorded = recorded;
+                r
+            }
+            Some(Err(_)) => Err(anyhow::anyhow!("the output thread panicked")),
+        };
+        self.output_time += start.elapsed();
+        r
+    }
+}
 
 struct Column {
     probe: usize,
@@ -235,7 +390,8 @@ impl BalanceMonitor {
     }
 }
 
-struct Recorder<'a> {
+/// The recording itself, on the writer thread.
+struct Recording<'a> {
     system: &'a System,
     probes: &'a [ResolvedProbe],
     ws: Workspace,
@@ -260,10 +416,17 @@ struct Recorder<'a> {
     frame_interval: Option<f64>,
     next_frame: f64,
     frames: Vec<(f64, String)>,
+    /// `series.pvd`, created with the first frame.
+    series: Option<Series>,
     last_frame_t: Option<f64>,
     // last recorded state
     last_state: Option<(f64, Vec<f64>, Vec<f64>)>,
+    /// Everything recording costs: energies, frame fields and the files.
     output_time: Duration,
+    /// The part of `output_time` spent encoding and writing the files.
+    file_time: Duration,
+    /// When the CSV tables were last flushed.
+    last_flush: Instant,
     columns: Vec<Column>,
 }
 
@@ -271,7 +434,7 @@ fn sub(a: &ancf_element::Vec3, b: &ancf_element::Vec3) -> [f64; 3] {
     [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
 }
 
-impl<'a> Recorder<'a> {
+impl<'a> Recording<'a> {
     fn new(built: &'a BuiltScene, dir: &Path, static_run: bool) -> Result<Self> {
         let system = &built.system;
         let model = system.model();
@@ -338,7 +501,7 @@ impl<'a> Recorder<'a> {
             std::fs::create_dir_all(dir.join("frames"))
                 .with_context(|| format!("cannot create {}", dir.join("frames").display()))?;
         }
-        Ok(Recorder {
+        Ok(Recording {
             system,
             probes: &built.probes,
             ws: system.workspace(),
@@ -360,9 +523,12 @@ impl<'a> Recorder<'a> {
             frame_interval: if static_run { None } else { built.settings.output.frame_interval },
             next_frame: f64::NEG_INFINITY,
             frames: Vec::new(),
+            series: None,
             last_frame_t: None,
             last_state: None,
             output_time: Duration::ZERO,
+            file_time: Duration::ZERO,
+            last_flush: Instant::now(),
             columns,
         })
     }
@@ -406,7 +572,9 @@ impl<'a> Recorder<'a> {
                 }
             }
         }
+        let files = Instant::now();
         self.probes_csv.row(&self.row)?;
+        self.file_time += files.elapsed();
         let total = e.kinetic + e.membrane + e.bending + e.connector_potential + e.gravity_potential + self.dissipated
             - self.work;
         let mechanical = e.kinetic + e.membrane + e.bending + e.connector_potential + e.gravity_potential;
@@ -417,6 +585,7 @@ impl<'a> Recorder<'a> {
             total,
             [e.kinetic, e.membrane + e.bending, e.connector_potential, e.gravity_potential, self.dissipated, self.work],
         );
+        let files = Instant::now();
         self.energy_csv.row(&[
             t,
             e.kinetic,
@@ -428,6 +597,7 @@ impl<'a> Recorder<'a> {
             self.work,
             total,
         ])?;
+        self.file_time += files.elapsed();
         match &mut self.last_state {
             Some((lt, lq, lv)) if lq.len() == q.len() => {
                 *lt = t;
@@ -446,8 +616,33 @@ impl<'a> Recorder<'a> {
                 self.next_frame = ((t / dt + 1e-9).floor() + 1.0) * dt;
             }
         }
+        // The tables reach the disk in step with the frames, and at least every FLUSH_INTERVAL.
+        if (self.vtk && due) || self.last_flush.elapsed() >= output::FLUSH_INTERVAL {
+            self.flush_tables()?;
+        }
         self.output_time += start.elapsed();
         Ok(())
+    }
+
+    /// What summary.json reports of the recording.
+    fn recorded(&mut self) -> Recorded {
+        Recorded {
+            balance: std::mem::take(&mut self.balance),
+            probe_rows: self.probes_csv.rows(),
+            energy_rows: self.energy_csv.rows(),
+            frames: self.frames.len(),
+            busy: self.output_time,
+            files: self.file_time,
+        }
+    }
+
+    /// Write the buffered CSV rows to disk.
+    fn flush_tables(&mut self) -> Result<()> {
+        let files = Instant::now();
+        let r = self.probes_csv.flush().and(self.energy_csv.flush());
+        self.last_flush = Instant::now();
+        self.file_time += files.elapsed();
+        r
     }
 
     /// Fold angle of every crease node of the current full state (in the workspace).
@@ -465,20 +660,26 @@ impl<'a> Recorder<'a> {
         }
     }
 
-    /// Write the last recorded state as a frame if it is not one already (the last frame).
+    /// Write the last recorded state as a frame if it is not one already (the last frame), and
+    /// flush the tables: called at the end of every run, completed, failed or interrupted.
     fn finish(&mut self) -> Result<()> {
-        if !self.vtk {
-            return Ok(());
-        }
-        if let Some((t, q, v)) = self.last_state.take() {
-            if self.last_frame_t != Some(t) {
+        let start = Instant::now();
+        let frame = match self.last_state.take() {
+            Some((t, q, v)) if self.vtk && self.last_frame_t != Some(t) => {
                 self.system.expand(&mut self.ws, &q, &v, t);
                 self.compute_crease_angles();
-                self.write_frame(t)?;
+                let r = self.write_frame(t);
+                self.last_state = Some((t, q, v));
+                r
             }
-            self.last_state = Some((t, q, v));
-        }
-        Ok(())
+            last => {
+                self.last_state = last;
+                Ok(())
+            }
+        };
+        let tables = self.flush_tables();
+        self.output_time += start.elapsed();
+        frame.and(tables)
     }
 
     /// Write a frame of the workspace's current full state and rewrite the series index.
@@ -525,11 +726,17 @@ impl<'a> Recorder<'a> {
             membrane_energy: &membrane,
             bending_energy: &bending,
         };
+        let files = Instant::now();
         let name = format!("frames/frame_{:05}.vtu", self.frames.len());
-        output::write_atomic(&self.dir.join(&name), output::vtu(&frame, t).as_bytes())?;
+        output::write_file(&self.dir.join(&name), output::vtu(&frame, t).as_bytes())?;
+        let series = match &mut self.series {
+            Some(s) => s,
+            None => self.series.insert(Series::create(&self.dir.join("series.pvd"))?),
+        };
+        series.add(t, &name)?;
         self.frames.push((t, name));
-        output::write_atomic(&self.dir.join("series.pvd"), output::pvd(&self.frames).as_bytes())?;
         self.last_frame_t = Some(t);
+        self.file_time += files.elapsed();
         Ok(())
     }
 }
@@ -665,10 +872,37 @@ fn secs(d: Duration) -> f64 {
     d.as_secs_f64()
 }
 
+/// Set by Ctrl-C (SIGINT), SIGTERM or SIGHUP: the run stops after the step in progress, with
+/// every result file flushed and summary.json written.
+static INTERRUPTED: AtomicBool = AtomicBool::new(false);
+
+/// The recorder's answer once [`INTERRUPTED`] is set.
+#[derive(Debug)]
+struct Interrupted;
+
+impl std::fmt::Display for Interrupted {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("interrupted (Ctrl-C or a termination signal)")
+    }
+}
+
+impl std::error::Error for Interrupted {}
+
+/// The first signal asks for a clean stop; a second one ends the process at once (exit 130).
+fn stop_cleanly_on_signals() {
+    let _ = ctrlc::set_handler(|| {
+        if INTERRUPTED.swap(true, Ordering::SeqCst) {
+            std::process::exit(130);
+        }
+        err_line!("\ninterrupt: stopping after the current step and writing the results (again to quit at once)");
+    });
+}
+
 /// Run a scene; returns the final line on success.
 pub fn run(args: &RunArgs) -> std::result::Result<String, CliError> {
     let wall = Instant::now();
-    let built = load_scene(&args.scene)?;
+    stop_cleanly_on_signals();
+    let built = Arc::new(load_scene(&args.scene)?);
     let dir = &args.out;
     std::fs::create_dir_all(dir)
         .map_err(|e| CliError::Run(format!("cannot create output folder {}: {e}", dir.display())))?;
@@ -855,7 +1089,7 @@ pub fn run(args: &RunArgs) -> std::result::Result<String, CliError> {
     }
     bar.clear();
     if let Some(e) = io_error {
-        outcome = Err(format!("writing results failed: {e:#}"));
+        outcome = Err(if e.is::<Interrupted>() { e.to_string() } else { format!("writing results failed: {e:#}") });
     }
     if let Err(e) = rec.finish() {
         if outcome.is_ok() {
@@ -865,6 +1099,7 @@ pub fn run(args: &RunArgs) -> std::result::Result<String, CliError> {
     totals.evaluations = sys.evaluations;
     totals.evaluate = sys.evaluate_time;
 
+    let recorded = &rec.recorded;
     let wall_total = wall.elapsed();
     let status = if outcome.is_ok() { "completed" } else { "failed" };
     let summary = json!({
@@ -893,21 +1128,23 @@ pub fn run(args: &RunArgs) -> std::result::Result<String, CliError> {
             "factorization": totals.factorize.map(secs),
             "solve": totals.solve.map(secs),
             "output": secs(rec.output_time),
+            "output_thread": secs(recorded.busy),
+            "output_files": secs(recorded.files),
             "total": secs(wall_total),
         },
         "condition_estimate": condition,
         "condition_estimate_error": condition_error,
         "condition_matrix": condition_matrix,
         "energy_balance": {
-            "scale_J": rec.balance.scale,
-            "max_growth": rec.balance.relative(rec.balance.max_growth),
-            "max_growth_time": rec.balance.max_growth_time,
-            "max_drift": rec.balance.relative(rec.balance.max_drift),
-            "warning": if static_run { None } else { rec.balance.warning() },
+            "scale_J": recorded.balance.scale,
+            "max_growth": recorded.balance.relative(recorded.balance.max_growth),
+            "max_growth_time": recorded.balance.max_growth_time,
+            "max_drift": recorded.balance.relative(recorded.balance.max_drift),
+            "warning": if static_run { None } else { recorded.balance.warning() },
         },
-        "probe_rows": rec.probes_csv.rows(),
-        "energy_rows": rec.energy_csv.rows(),
-        "frames": rec.frames.len(),
+        "probe_rows": recorded.probe_rows,
+        "energy_rows": recorded.energy_rows,
+        "frames": recorded.frames,
         "files": {
             "probes": "probes.csv",
             "energy": "energy.csv",
@@ -917,19 +1154,20 @@ pub fn run(args: &RunArgs) -> std::result::Result<String, CliError> {
     let text = serde_json::to_string_pretty(&summary).unwrap_or_else(|_| "{}".to_string());
     let summary_written = output::write_atomic(&dir.join("summary.json"), format!("{text}\n").as_bytes());
 
-    if let Some(w) = rec.balance.warning().filter(|_| !static_run) {
+    if let Some(w) = recorded.balance.warning().filter(|_| !static_run) {
         eprintln!("warning: {w}");
     }
     let unit = if static_run { "load factor" } else { "s simulated" };
     let what = if static_run { "load levels" } else { "steps" };
     let line = format!(
-        "{} {} in {} {what} ({} rejected), {} Newton iterations, wall {:.1} s; results in {}",
+        "{} {} in {} {what} ({} rejected), {} Newton iterations, wall time {:.2} s (output {:.2} s); results in {}",
         fmt_g(totals.final_time),
         unit,
         totals.accepted,
         totals.rejected,
         totals.newton_iterations,
         wall_total.as_secs_f64(),
+        rec.output_time.as_secs_f64(),
         dir.display()
     );
     match (outcome, summary_written) {

@@ -4,6 +4,7 @@
 mod common;
 
 use common::{origami, read_csv as csv, run_scene_file, stderr, stdout, summary};
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::Output;
 
@@ -17,65 +18,179 @@ fn run_scene(dir: &Path, scene: &str) -> (Output, PathBuf) {
     (run_scene_file(&dir.join("scene.toml"), scene, &out), out)
 }
 
-/// Attribute `name="…"` of the first tag containing it.
-fn attr(xml: &str, name: &str) -> String {
-    let key = format!("{name}=\"");
-    let start = xml.find(&key).unwrap_or_else(|| panic!("attribute {name}")) + key.len();
-    xml[start..].split('"').next().unwrap().to_string()
+/// A VTK XML file read with quick-xml, which also checks that it is well formed.
+struct Vtk {
+    /// Name and attributes of the root element.
+    root: (String, BTreeMap<String, String>),
+    /// Attributes of the `<Piece>` (empty if none).
+    piece: BTreeMap<String, String>,
+    /// Every `<DataArray>`: attributes and decoded values.
+    arrays: Vec<(BTreeMap<String, String>, Vec<f64>)>,
+    /// Attributes of every `<DataSet/>` (a `.pvd` collection).
+    datasets: Vec<BTreeMap<String, String>>,
 }
 
-/// The whitespace-separated values of the `<DataArray … Name="name" …>` element.
-fn data_array(xml: &str, name: &str) -> Vec<f64> {
-    let key = format!("Name=\"{name}\"");
-    let at = xml.find(&key).unwrap_or_else(|| panic!("DataArray {name}"));
-    let body_start = at + xml[at..].find('>').unwrap() + 1;
-    let body_end = body_start + xml[body_start..].find("</DataArray>").unwrap();
-    xml[body_start..body_end].split_whitespace().map(|v| v.parse().unwrap()).collect()
+fn attributes(e: &quick_xml::events::BytesStart<'_>) -> BTreeMap<String, String> {
+    e.attributes()
+        .map(|a| {
+            let a = a.expect("a well-formed attribute");
+            (
+                String::from_utf8(a.key.as_ref().to_vec()).unwrap(),
+                a.normalized_value(quick_xml::XmlVersion::Explicit1_0).unwrap().into_owned(),
+            )
+        })
+        .collect()
+}
+
+/// The values of a `<DataArray>`: ASCII, or inline binary as the frames are written — base64 of
+/// one stream of a UInt64 little-endian byte count followed by the little-endian values.
+fn decode_array(attrs: &BTreeMap<String, String>, text: &str, header_type: Option<&str>) -> Vec<f64> {
+    let name = attrs.get("Name").map_or("?", String::as_str);
+    let ty = attrs["type"].as_str();
+    match attrs["format"].as_str() {
+        "ascii" => text.split_whitespace().map(|v| v.parse().unwrap()).collect(),
+        "binary" => {
+            assert_eq!(header_type, Some("UInt64"), "{name}: a binary array needs header_type UInt64");
+            use base64::Engine as _;
+            let bytes = base64::engine::general_purpose::STANDARD.decode(text.trim()).expect("valid base64");
+            assert!(bytes.len() >= 8, "{name}: header");
+            let count = u64::from_le_bytes(bytes[..8].try_into().unwrap()) as usize;
+            let data = &bytes[8..];
+            assert_eq!(count, data.len(), "{name}: the header is the byte count of the data");
+            match ty {
+                "Float64" => data.chunks_exact(8).map(|c| f64::from_le_bytes(c.try_into().unwrap())).collect(),
+                "Int64" => data.chunks_exact(8).map(|c| i64::from_le_bytes(c.try_into().unwrap()) as f64).collect(),
+                "UInt8" => data.iter().map(|&b| b as f64).collect(),
+                other => panic!("{name}: unexpected type {other}"),
+            }
+        }
+        other => panic!("{name}: unexpected format {other}"),
+    }
+}
+
+fn read_vtk(path: &Path) -> Vtk {
+    use quick_xml::events::Event;
+    let xml = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    assert!(xml.starts_with("<?xml"), "XML declaration");
+    let mut reader = quick_xml::Reader::from_str(&xml);
+    let mut vtk = Vtk { root: Default::default(), piece: BTreeMap::new(), arrays: Vec::new(), datasets: Vec::new() };
+    let mut open: Vec<String> = Vec::new();
+    let mut array: Option<(BTreeMap<String, String>, String)> = None;
+    loop {
+        let event = reader
+            .read_event()
+            .unwrap_or_else(|e| panic!("{}: not well-formed at {}: {e}", path.display(), reader.error_position()));
+        match event {
+            Event::Decl(_) => assert!(open.is_empty()),
+            Event::Start(e) | Event::Empty(e) if open.is_empty() => {
+                assert!(vtk.root.0.is_empty(), "one root element");
+                vtk.root = (String::from_utf8(e.name().as_ref().to_vec()).unwrap(), attributes(&e));
+                open.push(vtk.root.0.clone());
+            }
+            Event::Start(e) => {
+                let name = String::from_utf8(e.name().as_ref().to_vec()).unwrap();
+                match name.as_str() {
+                    "DataArray" => array = Some((attributes(&e), String::new())),
+                    "Piece" => vtk.piece = attributes(&e),
+                    _ => {}
+                }
+                open.push(name);
+            }
+            Event::Empty(e) => {
+                if e.name().as_ref() == b"DataSet" {
+                    vtk.datasets.push(attributes(&e));
+                }
+            }
+            Event::Text(t) => match &mut array {
+                Some((_, text)) => text.push_str(&t.decode().unwrap()),
+                None => assert!(t.decode().unwrap().trim().is_empty(), "no stray text"),
+            },
+            Event::End(e) => {
+                let name = open.pop().expect("an open element");
+                assert_eq!(e.name().as_ref(), name.as_bytes());
+                if name == "DataArray" {
+                    let (attrs, text) = array.take().unwrap();
+                    let values = decode_array(&attrs, &text, vtk.root.1.get("header_type").map(String::as_str));
+                    vtk.arrays.push((attrs, values));
+                }
+            }
+            Event::Eof => break,
+            other => panic!("{}: unexpected {other:?}", path.display()),
+        }
+    }
+    assert!(open.is_empty(), "{}: every element closed: {open:?}", path.display());
+    vtk
+}
+
+impl Vtk {
+    /// The values of the array `Name="name"`, checked against its `NumberOfComponents`.
+    fn array(&self, name: &str) -> &[f64] {
+        let (attrs, values) = self
+            .arrays
+            .iter()
+            .find(|(a, _)| a.get("Name").is_some_and(|n| n == name))
+            .unwrap_or_else(|| panic!("{name}"));
+        let components: usize = attrs.get("NumberOfComponents").map_or(1, |c| c.parse().unwrap());
+        assert_eq!(values.len() % components, 0, "{name}: whole tuples");
+        values
+    }
 }
 
 /// Checks one `.vtu` frame; returns (points, cells).
 fn check_vtu(path: &Path) -> (usize, usize) {
-    let xml = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    assert!(xml.starts_with("<?xml"), "XML declaration");
-    assert!(xml.contains("<VTKFile type=\"UnstructuredGrid\""));
-    assert!(xml.trim_end().ends_with("</VTKFile>"), "complete file");
-    let points: usize = attr(&xml, "NumberOfPoints").parse().unwrap();
-    let cells: usize = attr(&xml, "NumberOfCells").parse().unwrap();
-    assert_eq!(data_array(&xml, "Points").len(), 3 * points);
-    assert_eq!(data_array(&xml, "displacement").len(), 3 * points);
-    assert_eq!(data_array(&xml, "fold_angle").len(), points);
-    let conn = data_array(&xml, "connectivity");
+    let vtk = read_vtk(path);
+    assert_eq!(vtk.root.0, "VTKFile");
+    let root = &vtk.root.1;
+    assert_eq!(root["type"], "UnstructuredGrid");
+    assert_eq!(root["byte_order"], "LittleEndian");
+    assert_eq!(root["version"], "1.0", "header_type needs file version 1.0");
+    let points: usize = vtk.piece["NumberOfPoints"].parse().unwrap();
+    let cells: usize = vtk.piece["NumberOfCells"].parse().unwrap();
+    for (attrs, _) in &vtk.arrays {
+        if attrs["Name"] != "TimeValue" {
+            assert_eq!(attrs["format"], "binary", "{}: binary frames", attrs["Name"]);
+        }
+    }
+    assert_eq!(vtk.array("TimeValue").len(), 1);
+    assert_eq!(vtk.array("Points").len(), 3 * points);
+    assert_eq!(vtk.array("displacement").len(), 3 * points);
+    assert_eq!(vtk.array("fold_angle").len(), points);
+    let conn = vtk.array("connectivity");
     assert_eq!(conn.len(), 4 * cells);
     assert!(conn.iter().all(|&n| n >= 0.0 && (n as usize) < points), "connectivity within the points");
-    assert_eq!(data_array(&xml, "offsets").len(), cells);
-    assert_eq!(*data_array(&xml, "offsets").last().unwrap(), (4 * cells) as f64);
-    assert!(data_array(&xml, "types").iter().all(|&t| t == 9.0), "VTK_QUAD cells");
+    let offsets = vtk.array("offsets");
+    assert_eq!(offsets, (1..=cells).map(|i| (4 * i) as f64).collect::<Vec<_>>());
+    let types = vtk.array("types");
+    assert!(types.len() == cells && types.iter().all(|&t| t == 9.0), "VTK_QUAD cells");
     for name in ["strain_energy_density", "membrane_energy", "bending_energy"] {
-        let v = data_array(&xml, name);
+        let v = vtk.array(name);
         assert_eq!(v.len(), cells, "{name}");
         assert!(v.iter().all(|e| e.is_finite() && *e >= 0.0), "{name} finite, non-negative");
     }
     (points, cells)
 }
 
-/// Checks the series index and every frame it lists; returns the number of frames.
-fn check_series(out: &Path, points: usize, cells: usize) -> usize {
-    let pvd = std::fs::read_to_string(out.join("series.pvd")).expect("series.pvd");
-    assert!(pvd.contains("<VTKFile type=\"Collection\"") && pvd.trim_end().ends_with("</VTKFile>"));
-    let files: Vec<&str> = pvd.split("file=\"").skip(1).map(|s| s.split('"').next().unwrap()).collect();
-    assert!(!files.is_empty());
-    let mut last_t = f64::NEG_INFINITY;
-    for part in pvd.split("timestep=\"").skip(1) {
-        let t: f64 = part.split('"').next().unwrap().parse().unwrap();
-        assert!(t > last_t, "increasing frame times");
-        last_t = t;
-    }
-    for f in &files {
+/// Checks the series index and every frame it lists; returns the frames' (time, file).
+fn series(out: &Path, points: usize, cells: usize) -> Vec<(f64, String)> {
+    let pvd = read_vtk(&out.join("series.pvd"));
+    assert_eq!(pvd.root.0, "VTKFile");
+    assert_eq!(pvd.root.1["type"], "Collection");
+    let frames: Vec<(f64, String)> =
+        pvd.datasets.iter().map(|d| (d["timestep"].parse().unwrap(), d["file"].clone())).collect();
+    assert!(!frames.is_empty());
+    assert!(frames.windows(2).all(|w| w[1].0 > w[0].0), "increasing frame times");
+    for (t, f) in &frames {
         assert_eq!(check_vtu(&out.join(f)), (points, cells), "{f}");
+        assert_eq!(read_vtk(&out.join(f)).array("TimeValue"), [*t], "{f}: its time");
     }
     let on_disk = std::fs::read_dir(out.join("frames")).unwrap().count();
-    assert_eq!(on_disk, files.len(), "every frame on disk is in the series");
-    files.len()
+    assert_eq!(on_disk, frames.len(), "every frame on disk is in the series");
+    frames
+}
+
+/// Checks the series index and every frame it lists; returns the number of frames.
+fn check_series(out: &Path, points: usize, cells: usize) -> usize {
+    series(out, points, cells).len()
 }
 
 fn simple_fold(elements: &str, step: &str, duration: &str, extra_integrator: &str) -> String {
@@ -133,6 +248,7 @@ fn simple_fold_run_writes_every_output() {
     let line = stdout(&o);
     assert!(line.starts_with("completed: 0.005 s simulated in 10 steps (0 rejected)"), "{line}");
     assert!(line.contains("results in"), "{line}");
+    assert!(line.contains(" wall time ") && line.contains(" s (output "), "the run prints its wall time: {line}");
 
     let (header, rows) = csv(&out.join("probes.csv"));
     assert_eq!(header, ["time", "marker.x", "marker.y", "marker.z", "crease.fold_angle"]);
@@ -171,13 +287,27 @@ fn simple_fold_run_writes_every_output() {
     assert_eq!(effects, ["membrane", "bending", "gravity", "masses", "crease_springs", "crease_damping"]);
     assert!(s["notes"].as_array().unwrap().is_empty());
     assert!(s["condition_estimate"].as_f64().unwrap() > 1.0);
-    for k in ["assembly", "factorization", "solve", "total"] {
+    for k in ["assembly", "factorization", "solve", "output", "output_thread", "output_files", "total"] {
         assert!(s["wall_time_s"][k].as_f64().unwrap() >= 0.0, "{k}");
     }
     assert!(s["failure"].is_null());
 
     // 2 × 2 plates per facet: 15 nodes, 8 cells; frames at 0, 1, …, 5 ms.
     assert_eq!(check_series(&out, 15, 8), 6);
+    // The frames hold the positions the probes saw, bit for bit (the marker is one node), and
+    // displacement = position − reference (the first frame is the reference state).
+    let frames = series(&out, 15, 8);
+    let reference = read_vtk(&out.join(&frames[0].1)).array("Points").to_vec();
+    assert!(read_vtk(&out.join(&frames[0].1)).array("displacement").iter().all(|&d| d == 0.0));
+    for (t, f) in &frames {
+        let row = rows.iter().find(|r| r[0] == *t).unwrap_or_else(|| panic!("a probe row at t = {t}"));
+        let vtk = read_vtk(&out.join(f));
+        let (p, d) = (vtk.array("Points"), vtk.array("displacement"));
+        assert!(p.chunks(3).any(|x| x == &row[1..4]), "{f}: the marker at {:?}", &row[1..4]);
+        for i in 0..p.len() {
+            assert!((p[i] - d[i] - reference[i]).abs() <= 1e-15, "{f}: displacement {i}");
+        }
+    }
     assert_eq!(s["frames"], 6);
 }
 
@@ -212,7 +342,7 @@ kind = "generalized-alpha"
 time_step = "1 ms"
 duration = "20 ms"
 [[probes]]
-name = "tip"
+name = 'tip, "end"'          # a comma and quotes: the CSV header quotes them
 nodes = { near = ["1 m", "0.05 m", 0] }
 [output]
 vtk = false
@@ -220,7 +350,9 @@ vtk = false
     let (o, out) = run_scene(&dir, scene);
     assert!(o.status.success(), "{}", stderr(&o));
     let (header, rows) = csv(&out.join("probes.csv"));
-    assert_eq!(header, ["time", "tip.x", "tip.y", "tip.z"]);
+    assert_eq!(header, ["time", "tip, \"end\".x", "tip, \"end\".y", "tip, \"end\".z"]);
+    let text = std::fs::read_to_string(out.join("probes.csv")).unwrap();
+    assert_eq!(text.lines().next(), Some(r#"time,"tip, ""end"".x","tip, ""end"".y","tip, ""end"".z""#));
     assert_eq!(rows.len(), 21);
     assert!(rows[20][2] < 0.05, "the tip swings down");
     assert!(!out.join("frames").exists() && !out.join("series.pvd").exists());
@@ -540,4 +672,50 @@ fn no_progress_bar_when_stderr_is_not_a_terminal_and_reruns_replace_frames() {
     assert_eq!(check_series(&out, 6, 2), 5);
     let help = origami(&["help"]);
     assert!(help.status.success() && stdout(&help).contains("origami run SCENE.toml"));
+}
+
+/// Ctrl-C (SIGINT) stops the run after the step in progress: exit 1, summary.json says so, and
+/// every table row and frame up to that step is on disk and complete.
+#[cfg(unix)]
+#[test]
+fn ctrl_c_stops_cleanly_and_keeps_everything() {
+    let dir = temp_dir("ctrl_c");
+    let path = dir.join("scene.toml");
+    let out = dir.join("out");
+    // Far longer than the test waits.
+    std::fs::write(&path, simple_fold("[2, 2]", "0.5 ms", "1000 s", "")).unwrap();
+    let child = std::process::Command::new(common::BIN)
+        .args(["run", path.to_str().unwrap(), "--out", out.to_str().unwrap(), "--quiet"])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Wait for rows on disk: the run is under way (the handler is installed before the scene loads).
+    let started = std::time::Instant::now();
+    while std::fs::read_to_string(out.join("probes.csv")).map_or(true, |t| t.lines().count() < 20) {
+        assert!(started.elapsed().as_secs() < 120, "no rows after 120 s");
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    }
+    let kill = std::process::Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();
+    assert!(kill.success());
+    let o = child.wait_with_output().unwrap();
+    let msg = stderr(&o);
+    assert_eq!(o.status.code(), Some(1), "{msg}");
+    assert!(msg.contains("failed: interrupted"), "{msg}");
+    assert!(msg.contains("all output up to the last good step is kept"), "{msg}");
+    let s = summary(&out);
+    assert_eq!(s["status"], "failed");
+    assert!(s["failure"].as_str().unwrap().contains("interrupted"), "{}", s["failure"]);
+    let accepted = s["accepted_steps"].as_u64().unwrap() as usize;
+    let (_, rows) = csv(&out.join("probes.csv"));
+    let (_, e) = csv(&out.join("energy.csv"));
+    assert_eq!(rows.len(), accepted + 1, "initial state + every accepted step");
+    assert_eq!(e.len(), rows.len());
+    assert_eq!(s["probe_rows"].as_u64().unwrap() as usize, rows.len());
+    let t_last = rows.last().unwrap()[0];
+    assert_eq!(t_last, s["final_time"].as_f64().unwrap());
+    // The last state is a frame too.
+    let frames = series(&out, 15, 8);
+    assert_eq!(frames.last().unwrap().0, t_last);
+    assert_eq!(s["frames"].as_u64().unwrap() as usize, frames.len());
 }

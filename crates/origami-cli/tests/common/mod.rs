@@ -37,13 +37,16 @@ pub fn run_scene_file(scene_path: &Path, scene: &str, out: &Path) -> Output {
     origami(&["run", scene_path.to_str().unwrap(), "--out", out.to_str().unwrap(), "--quiet"])
 }
 
-/// Header and data rows of a CSV file (every row as wide as the header).
+/// Header and data rows of a CSV file (every row as wide as the header; quoted header fields).
 pub fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
-    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    let mut lines = text.lines();
-    let header = lines.next().expect("a header").split(',').map(str::to_string).collect::<Vec<_>>();
-    let rows = lines
-        .map(|l| l.split(',').map(|v| v.parse::<f64>().unwrap_or_else(|_| panic!("number `{v}` in {l}"))).collect())
+    let mut reader = csv::Reader::from_path(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let header: Vec<String> = reader.headers().expect("a header").iter().map(str::to_string).collect();
+    let rows = reader
+        .records()
+        .map(|r| {
+            let r = r.unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+            r.iter().map(|v| v.parse::<f64>().unwrap_or_else(|_| panic!("number `{v}` in {r:?}"))).collect()
+        })
         .collect::<Vec<Vec<f64>>>();
     for r in &rows {
         assert_eq!(r.len(), header.len(), "row width of {}", path.display());
