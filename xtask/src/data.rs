@@ -106,22 +106,48 @@ pub struct Frame {
     pub cells: Vec<[usize; 4]>,
 }
 
-fn data_array<'a>(xml: &'a str, name: &str) -> Option<&'a str> {
+/// The opening tag and the body of the `<DataArray … Name="name" …>` element.
+fn data_array<'a>(xml: &'a str, name: &str) -> Option<(&'a str, &'a str)> {
     let key = format!("Name=\"{name}\"");
     let at = xml.find(&key)?;
+    let tag_start = xml[..at].rfind('<')?;
     let open_end = at + xml[at..].find('>')? + 1;
     let close = open_end + xml[open_end..].find("</DataArray>")?;
-    Some(&xml[open_end..close])
+    Some((&xml[tag_start..open_end], &xml[open_end..close]))
 }
 
-/// Parse the ASCII VTU the CLI writes (`Points`, `connectivity`, `TimeValue`).
+/// The numbers of a `<DataArray>`: ASCII, or inline binary as the CLI writes its frames (base64 of
+/// a UInt64 little-endian byte count, then the little-endian Float64 / Int64 values).
+fn array_values(tag: &str, body: &str) -> Result<Vec<f64>, String> {
+    if !tag.contains("format=\"binary\"") {
+        return body.split_whitespace().map(|x| x.parse::<f64>().map_err(|e| e.to_string())).collect();
+    }
+    use base64::Engine as _;
+    let bytes = base64::engine::general_purpose::STANDARD.decode(body.trim()).map_err(|e| e.to_string())?;
+    let data = bytes.get(8..).ok_or("binary array without its header")?;
+    let count = u64::from_le_bytes(bytes[..8].try_into().map_err(|_| "header")?) as usize;
+    if count != data.len() || data.len() % 8 != 0 {
+        return Err(format!("binary array of {} bytes, header says {count}", data.len()));
+    }
+    let words = data.chunks_exact(8).map(|c| <[u8; 8]>::try_from(c).expect("8 bytes"));
+    Ok(if tag.contains("type=\"Int64\"") {
+        words.map(|w| i64::from_le_bytes(w) as f64).collect()
+    } else if tag.contains("type=\"Float64\"") {
+        words.map(f64::from_le_bytes).collect()
+    } else {
+        return Err(format!("unsupported binary array {tag}"));
+    })
+}
+
+/// Parse a VTU frame the CLI writes (`Points`, `connectivity`, `TimeValue`; binary or ASCII arrays).
 pub fn parse_vtu(xml: &str) -> Result<Frame, String> {
-    let nums = |s: &str| s.split_whitespace().map(|x| x.parse::<f64>()).collect::<Result<Vec<f64>, _>>();
-    let pts = nums(data_array(xml, "Points").ok_or("no Points array")?).map_err(|e| format!("Points: {e}"))?;
-    let conn = data_array(xml, "connectivity").ok_or("no connectivity array")?;
-    let conn: Vec<usize> =
-        conn.split_whitespace().map(|x| x.parse::<usize>()).collect::<Result<_, _>>().map_err(|e| e.to_string())?;
-    let time = data_array(xml, "TimeValue").and_then(|s| s.trim().parse::<f64>().ok()).unwrap_or(f64::NAN);
+    let values = |name: &str| {
+        let (tag, body) = data_array(xml, name).ok_or(format!("no {name} array"))?;
+        array_values(tag, body).map_err(|e| format!("{name}: {e}"))
+    };
+    let pts = values("Points")?;
+    let conn: Vec<usize> = values("connectivity")?.iter().map(|&c| c as usize).collect();
+    let time = values("TimeValue").ok().and_then(|t| t.first().copied()).unwrap_or(f64::NAN);
     if pts.len() % 3 != 0 || conn.len() % 4 != 0 {
         return Err("points or cells of the wrong size".into());
     }
@@ -296,6 +322,35 @@ mod tests {
         let f = parse_vtu(xml).unwrap();
         assert_eq!(f.time, 0.25);
         assert_eq!(f.points.len(), 4);
+        assert_eq!(f.points[3], [0.0, 1.0, 0.5]);
+        assert_eq!(f.cells, vec![[0, 1, 2, 3]]);
+    }
+
+    #[test]
+    fn binary_vtu_frame() {
+        use base64::Engine as _;
+        let b64 = |bytes: Vec<u8>| {
+            let mut all = (bytes.len() as u64).to_le_bytes().to_vec();
+            all.extend(bytes);
+            base64::engine::general_purpose::STANDARD.encode(all)
+        };
+        let pts = b64([0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0, 1.0, 0.0, 0.0, 1.0, 0.5f64]
+            .iter()
+            .flat_map(|v| v.to_le_bytes())
+            .collect());
+        let conn = b64([0i64, 1, 2, 3].iter().flat_map(|v| v.to_le_bytes()).collect());
+        let xml = format!(
+            r#"<VTKFile type="UnstructuredGrid" version="1.0" byte_order="LittleEndian" header_type="UInt64">
+      <DataArray type="Float64" Name="TimeValue" NumberOfTuples="1" format="ascii">0.25</DataArray>
+        <DataArray type="Float64" Name="Points" NumberOfComponents="3" format="binary">
+          {pts}
+        </DataArray>
+        <DataArray type="Int64" Name="connectivity" format="binary">
+          {conn}
+        </DataArray></VTKFile>"#
+        );
+        let f = parse_vtu(&xml).unwrap();
+        assert_eq!(f.time, 0.25);
         assert_eq!(f.points[3], [0.0, 1.0, 0.5]);
         assert_eq!(f.cells, vec![[0, 1, 2, 3]]);
     }

@@ -28,7 +28,7 @@ mod workprec;
 
 const USAGE: &str =
     "usage: cargo xtask ci | validate [--quick] [--update-references] | work-precision [--quick] | stress | speed \
-     [--baseline REV] [--quick]";
+     [--baseline REV [--baseline-bin PATH]] [--quick]";
 
 fn run(args: &[&str]) -> bool {
     eprintln!("$ cargo {}", args.join(" "));
@@ -74,13 +74,17 @@ fn main() -> ExitCode {
         }
         Some("stress") if flags.is_empty() => finish(stress::main()),
         Some("speed") => {
-            let mut opts = speed::Options { baseline: None, quick: false };
+            let mut opts = speed::Options { baseline: None, quick: false, baseline_bin: None };
             let mut it = flags.iter();
             while let Some(&f) = it.next() {
                 match (f, it.clone().next()) {
                     ("--quick", _) => opts.quick = true,
                     ("--baseline", Some(&rev)) if !rev.starts_with("--") => {
                         opts.baseline = Some(rev.to_string());
+                        it.next();
+                    }
+                    ("--baseline-bin", Some(&bin)) if !bin.starts_with("--") => {
+                        opts.baseline_bin = Some(bin.into());
                         it.next();
                     }
                     _ => {

@@ -17,6 +17,8 @@ pub struct Options {
     pub baseline: Option<String>,
     /// Shorten every scene to 0.05 s.
     pub quick: bool,
+    /// An already built `origami` binary of the baseline revision (skips its build).
+    pub baseline_bin: Option<PathBuf>,
 }
 
 /// The scenes timed: file, position probe, what it is.
@@ -110,7 +112,13 @@ pub fn main(opts: Options) -> Result<bool, String> {
     let work = runner::target_dir().join("xtask-speed");
     let mut current = Runner::new(bin, work.join("current"))?;
     let mut baseline = match &opts.baseline {
-        Some(rev) => Some((rev.clone(), Runner::new(build_baseline(rev)?, work.join("baseline"))?)),
+        Some(rev) => {
+            let bin = match &opts.baseline_bin {
+                Some(bin) => bin.clone(),
+                None => build_baseline(rev)?,
+            };
+            Some((rev.clone(), Runner::new(bin, work.join("baseline"))?))
+        }
         None => None,
     };
     let mut md = String::new();
@@ -151,7 +159,7 @@ pub fn main(opts: Options) -> Result<bool, String> {
     if let Some((rev, _)) = &baseline {
         let _ = writeln!(
             md,
-            "\nBaseline: `{rev}` built by `cargo xtask speed --baseline {rev}` into `target/baseline/`. The \
+            "\nBaseline: `{rev}` built by `cargo xtask speed --baseline {rev}` into `target/baseline/` (or given by `--baseline-bin`). The \
              history difference is the largest difference of the position probe's vertical history, the \
              baseline interpolated to this run's times, over the range of the baseline's history."
         );

@@ -786,6 +786,10 @@ struct Totals {
     rejected: usize,
     newton_iterations: usize,
     factorizations: usize,
+    /// Factorizations redone as LU (the iteration matrix was not positive definite).
+    lu_fallbacks: usize,
+    /// Step attempts on which modified Newton stalled and full Newton took over.
+    full_newton_fallbacks: usize,
     evaluations: usize,
     evaluate: Duration,
     factorize: Option<Duration>,
@@ -799,7 +803,8 @@ struct Totals {
 pub fn load_scene(path: &Path) -> std::result::Result<BuiltScene, CliError> {
     let src = std::fs::read_to_string(path)
         .map_err(|e| CliError::Input(format!("cannot read scene file {}: {e}", path.display())))?;
-    let scene = origami_scene::parse(&src).map_err(|e| scene_error(path, &e))?;
+    let base = path.parent().unwrap_or(Path::new(""));
+    let scene = origami_scene::parse_in(&src, base).map_err(|e| scene_error(path, &e))?;
     let options = origami_scene::BuildOptions {
         static_load_factor: matches!(scene.integrator.kind, IntegratorKind::Static { .. }),
     };
@@ -991,6 +996,7 @@ pub fn run(args: &RunArgs) -> std::result::Result<String, CliError> {
                         ControlFlow::Continue(())
                     });
                     totals.factorizations = solver.linear_solver().factorizations();
+                    totals.lu_fallbacks = solver.linear_solver().counts().lu_fallbacks;
                     r
                 });
                 match r {
@@ -1077,6 +1083,8 @@ pub fn run(args: &RunArgs) -> std::result::Result<String, CliError> {
                         totals.rejections = std::mem::take(&mut integ.log);
                         totals.newton_iterations = c.newton_iterations;
                         totals.factorizations = c.factorizations;
+                        totals.lu_fallbacks = c.lu_fallbacks;
+                        totals.full_newton_fallbacks = c.full_newton_fallbacks;
                         totals.factorize = Some(c.timing.factorize);
                         totals.solve = Some(c.timing.solve);
                         if let Err(e) = r {
@@ -1123,6 +1131,8 @@ pub fn run(args: &RunArgs) -> std::result::Result<String, CliError> {
         "newton_iterations": totals.newton_iterations,
         "evaluations": totals.evaluations,
         "factorizations": totals.factorizations,
+        "lu_fallbacks": totals.lu_fallbacks,
+        "full_newton_fallbacks": totals.full_newton_fallbacks,
         "wall_time_s": {
             "assembly": secs(totals.evaluate),
             "factorization": totals.factorize.map(secs),

@@ -454,9 +454,13 @@ fn long_run_and_integrator_independent_balance() {
 
     // Case 9: γ = 0.6, β = (γ + ½)²/4 dissipates numerically; no damper is on, so the balance,
     // computed from the elements and springs alone, must fall — by far more than the drift the
-    // energy-conserving run keeps (and than a 1e-4 × scale floor).
+    // energy-conserving run keeps (and than a 1e-4 × scale floor). At 2.5 ms: Newmark's numerical
+    // dissipation is proven for linear systems only, and on this nonlinear pendulum at 5 ms the
+    // balance rises by up to 3.6e-6 J (7e-4 of the scale) on single steps. Before modified Newton
+    // fell back to full Newton, those 5 ms steps failed (62 rejections) and the driver ran them
+    // at 2.5 ms, where the fall is monotone.
     let diss =
-        energy(&run_ok(&dir, "gamma06", &pendulum("kind = \"newmark\"\ngamma = 0.6\nbeta = 0.3025", "5 ms", "1 s")));
+        energy(&run_ok(&dir, "gamma06", &pendulum("kind = \"newmark\"\ngamma = 0.6\nbeta = 0.3025", "2.5 ms", "1 s")));
     let fall = diss.total_balance[0] - diss.total_balance.last().unwrap();
     eprintln!("newmark gamma 0.6: balance fell by {fall:e} J");
     assert!(fall > 10.0 * drift.max(1e-4 * diss.scale), "γ = 0.6 balance fell {fall:e}, conserving {drift:e}");

@@ -1229,7 +1229,9 @@ fn integrator(cx: &Cx, raw: &Spanned<RawIntegrator>) -> Result<IntegratorSetting
         }
     };
     let newton = match &r.newton {
-        None => NewtonKind::Modified,
+        // Not modified Newton (docs/solver.md): at 1e-7 it converges falsely on the stiff rigid
+        // pendulum (5.7 % tip error, energy created), at 929e5ad as well.
+        None => NewtonKind::Full,
         Some(v) => match cx.choice("integrator.newton", v, &["full", "modified"])? {
             "full" => NewtonKind::Full,
             _ => NewtonKind::Modified,
@@ -1267,9 +1269,8 @@ fn integrator(cx: &Cx, raw: &Spanned<RawIntegrator>) -> Result<IntegratorSetting
 }
 
 /// Default Newton tolerance (scaled increment and residual) of a scene. Chosen from the
-/// main job's data (docs/solver.md): against full Newton at 1e-10, modified Newton at 1e-7 moves
-/// the marker history by 1.3e-6 and the crease fold angle by 1.3e-5 of their ranges (1e-6 moved
-/// the fold angle by 1.2e-4, beyond the 1e-4 the validated curves allow).
+/// main job's data (docs/solver.md): against full Newton at 1e-10, full Newton at 1e-7 moves the
+/// marker history by 4e-12 of its range and halves the iterations (the rigid pendulum: 1.4e-5).
 pub const DEFAULT_TOLERANCE: f64 = 1e-7;
 
 /// Read and validate a scene from TOML text (see `docs/scene-format.md`). A relative

@@ -239,6 +239,9 @@ pub struct Counters {
     /// Step attempts on which modified Newton stalled (iteration limit or divergence) and full
     /// Newton was tried instead.
     pub full_newton_fallbacks: usize,
+    /// Factorizations of the iteration matrix redone as LU because it was not positive definite
+    /// ([`IterationSolver`]).
+    pub lu_fallbacks: usize,
     /// Time split.
     pub timing: Timing,
 }
@@ -1214,7 +1217,7 @@ macro_rules! delegate_integrator {
                 &self.core.acc
             }
             fn counters(&self) -> Counters {
-                self.core.counters
+                Counters { lu_fallbacks: self.core.lu.counts().lu_fallbacks, ..self.core.counters }
             }
             fn revert(&mut self) -> bool {
                 self.core.revert()
