@@ -10,7 +10,7 @@
 //! `summary.json` can report it. The next factorization tries Cholesky again.
 
 use crate::cholesky::SparseCholesky;
-use crate::linear::{inverse_norm1_estimate, norm1, FactorizationKind, SparseLu};
+use crate::linear::{check_values, inverse_norm1_estimate, norm1, FactorizationKind, SparseLu};
 use crate::{Pattern, SolverError};
 
 /// How the iteration matrix is factorized.
@@ -140,16 +140,7 @@ impl IterationSolver {
     /// method allows it, LU otherwise or on a non-positive pivot).
     pub fn factorize(&mut self, values: &[f64]) -> Result<(), SolverError> {
         self.path = None;
-        if values.len() != self.row_idx.len() {
-            return Err(SolverError::DimensionMismatch {
-                what: "matrix values",
-                expected: self.row_idx.len(),
-                got: values.len(),
-            });
-        }
-        if values.iter().any(|v| !v.is_finite()) {
-            return Err(SolverError::Factorization("matrix has non-finite entries".into()));
-        }
+        check_values(values, self.row_idx.len())?;
         self.counts.factorizations += 1;
         self.norm1 = norm1(&self.col_ptr, values);
         if let Some(ch) = self.cholesky.as_mut() {

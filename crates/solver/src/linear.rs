@@ -274,16 +274,7 @@ impl SparseLu {
     /// analysis, the factor storage and the scratch buffer.
     pub fn factorize(&mut self, values: &[f64]) -> Result<(), SolverError> {
         self.factored = false;
-        if values.len() != self.row_idx.len() {
-            return Err(SolverError::DimensionMismatch {
-                what: "matrix values",
-                expected: self.row_idx.len(),
-                got: values.len(),
-            });
-        }
-        if values.iter().any(|v| !v.is_finite()) {
-            return Err(SolverError::Factorization("matrix has non-finite entries".into()));
-        }
+        check_values(values, self.row_idx.len())?;
         self.factorizations += 1;
         self.norm1 = norm1(&self.col_ptr, values);
         // The pattern was validated in `with_kind`; `new_checked` re-checks in O(nnz) without
@@ -360,6 +351,17 @@ impl SparseLu {
         self.work_y = y;
         Ok(self.norm1 * result?)
     }
+}
+
+/// The checks every numeric factorization makes: one value per pattern entry, all finite.
+pub fn check_values(values: &[f64], nnz: usize) -> Result<(), SolverError> {
+    if values.len() != nnz {
+        return Err(SolverError::DimensionMismatch { what: "matrix values", expected: nnz, got: values.len() });
+    }
+    if values.iter().any(|v| !v.is_finite()) {
+        return Err(SolverError::Factorization("matrix has non-finite entries".into()));
+    }
+    Ok(())
 }
 
 /// Largest column sum of |values| on a CSC pattern: the matrix 1-norm.
