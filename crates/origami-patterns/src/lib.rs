@@ -452,7 +452,7 @@ mod tests {
             .crease_nodes
             .iter()
             .map(|c| {
-                let v = |s: ancf_assembly::SlotRef| s.coeff * r[s.gvec];
+                let v = |s: ancf_assembly::SlotRef| s.value(&r);
                 tsda::fold_angle(&v(c.tangent), &v(c.transverse_a), &v(c.transverse_b)).unwrap()
             })
             .collect()

@@ -506,8 +506,9 @@ fn finish(scene: &Scene, options: BuildOptions, pm: PatternMesh) -> Result<Built
                     LawFamily::Crease,
                 );
                 let slots = [cn.tangent, cn.transverse_a, cn.transverse_b];
-                let gv = model.gvecs();
-                let reference = slots.map(|s| s.coeff * gv[s.gvec].reference);
+                // A slot's reference value is its whole combination (general facets), not its
+                // leading term.
+                let reference = slots.map(|s| s.reference_value(model.gvecs()));
                 let con = CreaseConnector::from_reference(law, slots, reference)
                     .map_err(|e| build_err(&format!("crease node {i} (segment {})", cn.segment), e))?;
                 let (stiffness, damping, rest_angle) = (con.law().spring(), con.law().damper(), con.rest_angle());
@@ -537,8 +538,7 @@ fn finish(scene: &Scene, options: BuildOptions, pm: PatternMesh) -> Result<Built
                     line: s.nodes.line,
                     reason: format!("node {n} belongs to no plate element"),
                 })?;
-                let gv = model.gvecs();
-                let reference = slots.map(|sl| sl.coeff * gv[sl.gvec].reference);
+                let reference = slots.map(|sl| sl.reference_value(model.gvecs()));
                 let law = SceneMomentLaw::new(
                     s.stiffness,
                     s.damping,

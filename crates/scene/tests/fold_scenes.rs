@@ -37,12 +37,7 @@ fn temp_dir(test: &str) -> PathBuf {
 fn scene_text(pattern: &str) -> String {
     format!(
         r#"title = "FOLD scene"
-[sheet]
-youngs_modulus = "7.09 GPa"
-poisson_ratio = 0.187
-thickness = "0.127 mm"
-density = "1384 kg/m^3"
-
+{sheet}
 [pattern]
 kind = "fold"
 {pattern}
@@ -74,7 +69,8 @@ crease_damping = true
 kind = "generalized-alpha"
 time_step = "1 ms"
 duration = "10 ms"
-"#
+"#,
+        sheet = common::PET_SHEET
     )
 }
 

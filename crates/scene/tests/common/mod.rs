@@ -1,7 +1,16 @@
 //! Helpers shared by the scene test files.
+#![allow(dead_code)] // each test file uses a part of these
 
 use origami_scene::{build, parse_in, SceneError};
 use std::path::Path;
+
+/// The seed's PET sheet as a `[sheet]` table (with a blank line after it).
+pub const PET_SHEET: &str = r#"[sheet]
+youngs_modulus = "7.09 GPa"
+poisson_ratio = 0.187
+thickness = "0.127 mm"
+density = "1384 kg/m^3"
+"#;
 
 /// 1-based line of the first occurrence of `needle` in `src`.
 pub fn line_of(src: &str, needle: &str) -> usize {
