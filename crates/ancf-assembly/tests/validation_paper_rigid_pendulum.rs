@@ -11,7 +11,9 @@
 //! reference's range.
 use ancf_assembly::{Assembled, Model, RevoluteConnector, SupportKind, System};
 use ancf_element::{PlateSection, PlateSettings, Vec3};
-use solver::integrator::{simulate, DriverOptions, GeneralizedAlpha, GeneralizedAlphaForm, Integrator, NewtonOptions};
+use solver::integrator::{
+    simulate, DriverOptions, GeneralizedAlpha, GeneralizedAlphaForm, Integrator, NewtonOptions, NewtonStrategy,
+};
 use std::ops::ControlFlow;
 
 const L: f64 = 1.0;
@@ -44,8 +46,8 @@ fn reference_tip(times: &[f64]) -> Vec<f64> {
     out
 }
 
-#[test]
-fn rigid_pendulum_tip_matches_the_one_dof_solution() {
+/// Largest tip error against the one-DOF solution and the tip's range, with `options`.
+fn tip_error(options: NewtonOptions) -> (f64, f64) {
     let section = PlateSection::new(2e14, 0.3, T, RHO).unwrap();
     let pm = origami_patterns::plate([L, W], [4, 2], 90.0).unwrap().mesh().unwrap();
     let pivot = origami_patterns::nearest_flat(&pm.mesh, [0.0, 0.5 * W]).unwrap();
@@ -73,8 +75,7 @@ fn rigid_pendulum_tip_matches_the_one_dof_solution() {
     let mut sys = Assembled::new(system);
     let q0 = sys.system.reference_free();
     let v0 = vec![0.0; q0.len()];
-    let mut integrator =
-        GeneralizedAlpha::new(&sys, 0.8, GeneralizedAlphaForm::ArnoldBruls, NewtonOptions::default()).unwrap();
+    let mut integrator = GeneralizedAlpha::new(&sys, 0.8, GeneralizedAlphaForm::ArnoldBruls, options).unwrap();
     integrator.initialize(&mut sys, 0.0, &q0, &v0).unwrap();
     let (mut times, mut tip_history) = (Vec::new(), Vec::new());
     let y0 = q0[tip_y];
@@ -93,7 +94,41 @@ fn rigid_pendulum_tip_matches_the_one_dof_solution() {
     let reference = reference_tip(&times);
     let range = reference.iter().fold(0.0_f64, |m, y| m.max(y.abs()));
     let worst = tip_history.iter().zip(&reference).fold(0.0_f64, |m, (a, b)| m.max((a - b).abs()));
+    (worst, range)
+}
+
+#[test]
+fn rigid_pendulum_tip_matches_the_one_dof_solution() {
+    let (worst, range) = tip_error(NewtonOptions::default());
     eprintln!("rigid pendulum: range {range:.5} m, max tip error {:.3e} m ({:.4} %)", worst, 100.0 * worst / range);
     assert!(range > 0.05, "the pendulum swings (range {range})");
     assert!(worst <= 0.005 * range, "tip error {:.3e} m = {:.3} % of the range", worst, 100.0 * worst / range);
+}
+
+/// Modified Newton at the scenes' tolerance on this stiff (E = 2e14 Pa) rotating link: a
+/// Jacobi-scaled residual test let it stop with membrane errors of ~1e-7 m whose elastic energy
+/// swamped the swing (5.7 % tip error, energy created). The mass-scaled test must not.
+#[test]
+fn modified_newton_at_the_scene_tolerance_matches_full_newton() {
+    let (full, range) = tip_error(NewtonOptions::default());
+    for tol in [1e-7, 1e-6] {
+        let options = NewtonOptions {
+            strategy: NewtonStrategy::Modified { contraction_limit: 0.5, refresh_after: 8 },
+            increment_tolerance: tol,
+            residual_tolerance: tol,
+            ..NewtonOptions::default()
+        };
+        let (worst, _) = tip_error(options);
+        eprintln!(
+            "modified Newton at {tol:e}: tip error {:.4} % (full Newton at 1e-10: {:.4} %)",
+            100.0 * worst / range,
+            100.0 * full / range
+        );
+        // Full Newton's own error is 0.03 % of the range; 0.01 % more is the bar the scene defaults meet.
+        assert!(
+            worst <= full + 1e-4 * range,
+            "tip error {:.4} % of the range at tolerance {tol:e}",
+            100.0 * worst / range
+        );
+    }
 }

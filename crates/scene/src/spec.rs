@@ -1229,9 +1229,9 @@ fn integrator(cx: &Cx, raw: &Spanned<RawIntegrator>) -> Result<IntegratorSetting
         }
     };
     let newton = match &r.newton {
-        // Not modified Newton (docs/solver.md): at 1e-7 it converges falsely on the stiff rigid
-        // pendulum (5.7 % tip error, energy created), at 929e5ad as well.
-        None => NewtonKind::Full,
+        // Modified Newton (docs/solver.md): with the mass-scaled residual test it matches full
+        // Newton on every validated scene, including the stiff rigid pendulum, at a third of the cost.
+        None => NewtonKind::Modified,
         Some(v) => match cx.choice("integrator.newton", v, &["full", "modified"])? {
             "full" => NewtonKind::Full,
             _ => NewtonKind::Modified,
@@ -1269,9 +1269,10 @@ fn integrator(cx: &Cx, raw: &Spanned<RawIntegrator>) -> Result<IntegratorSetting
 }
 
 /// Default Newton tolerance (scaled increment and residual) of a scene. Chosen from the
-/// main job's data (docs/solver.md): against full Newton at 1e-10, full Newton at 1e-7 moves the
-/// marker history by 4e-12 of its range and halves the iterations (the rigid pendulum: 1.4e-5).
-pub const DEFAULT_TOLERANCE: f64 = 1e-7;
+/// validated scenes' data (docs/solver.md): against full Newton at 1e-10, modified Newton at 1e-6
+/// moves the main job's marker history by 1.5e-7 and its fold angle by 6.3e-7 of their ranges,
+/// the rigid pendulum's tip by 2.6e-8.
+pub const DEFAULT_TOLERANCE: f64 = 1e-6;
 
 /// Read and validate a scene from TOML text (see `docs/scene-format.md`). A relative
 /// `pattern.file` is taken relative to the current directory; [`parse_in`] and

@@ -67,16 +67,19 @@
 //! * the scaled increment `‖Δq_i / s_i‖∞ ≤ increment_tolerance` (default 1e-10), with `s_i`
 //!   the system's [`dof_scale`](crate::SecondOrderSystem::dof_scale), and
 //! * the scaled residual `‖R_i / ((1 − α_e) D_i s_i)‖∞ ≤ residual_tolerance` (default 1e-10),
-//!   `D_i = max(m M_ii, |S_ii|)`,
+//!   `D_i = max(m M_ii, κ |S_ii|)`, `κ = min(1, 100 ε / residual_tolerance)`,
 //!
 //! hold, the residual being that of the iterate from which `Δq` was computed. For mass-dominated
 //! DOFs (`D_i = m M_ii`) this is the note's `R · β h² / (1 − α_m)` (× (1 − α_f) for the
 //! generalized-α forms) divided by the diagonal mass: the increment the mass term alone would
-//! produce, in units of the DOF scale, hence comparable to the increment test. For stiff DOFs
-//! (Ω = ωh ≫ 1, e.g. membrane modes with Ω ≈ 4·10³) `|S_ii|` takes over — a Jacobi estimate of the
-//! increment — so that the round-off floor of the test stays at ε·|q| instead of ε·Ω²·|q|, which
-//! would make a 1e-10 tolerance unreachable. With modified Newton `S_ii` is that of the held
-//! factorization.
+//! produce, in units of the DOF scale. On a stiff DOF (Ω = ωh ≫ 1, e.g. membrane modes with
+//! Ω ≈ 4·10³) that is Ω² times the error itself, so the test asks for stiff errors of
+//! `tol/Ω²`: their elastic energy stays negligible, which an increment test (or a Jacobi estimate
+//! `R_i/|S_ii|`) does not ensure — modified Newton, converging linearly, would stop with stiff
+//! errors of `tol · s_i` (docs/solver.md: 5.7 % error on a stiff rotating link). `κ |S_ii|` takes
+//! over only where `Ω² > tol / (100 ε)`, keeping the test's rounding floor (`ε |S_ii| s_i` in an
+//! internal force) a hundred times below the tolerance. With modified Newton `S_ii` is that of
+//! the held factorization.
 //!
 //! No tangent is formed only to confirm convergence: when a fresh-tangent update predicts that
 //! the next one is below the increment tolerance (`‖Δq_i‖ · ‖Δq_i‖/‖Δq_{i−1}‖ ≤ tol`, which
@@ -139,7 +142,7 @@ use std::time::{Duration, Instant};
 
 use crate::iteration_solver::{FactorizationMethod, IterationSolver};
 use crate::linear::{iteration_matrix, FactorizationKind, IterationCoefficients};
-use crate::{csc_matvec, Evaluation, NewtonFailure, Request, SecondOrderSystem, SolverError, SystemLayout};
+use crate::{csc_matvec, Evaluation, NewtonFailure, Request, SecondOrderSystem, SolverError, SparseMass, SystemLayout};
 
 /// Number of residual norms kept per step in [`StepStats::residuals`].
 pub const RESIDUAL_HISTORY_LEN: usize = 32;
@@ -339,6 +342,14 @@ pub trait Integrator {
     fn revert(&mut self) -> bool {
         false
     }
+    /// Coefficients of the iteration matrix `S = c_M M + c_C C + c_K K` that a step of size `h`
+    /// factorizes, for an implicit scheme (`None` for an explicit one, the default). A condition
+    /// estimate or a preconditioner built outside the integrator asks this rather than
+    /// re-deriving the scheme's formulas.
+    fn iteration_coefficients(&self, h: f64) -> Option<IterationCoefficients> {
+        let _ = h;
+        None
+    }
 }
 
 /// How the Newton iteration uses the iteration matrix.
@@ -514,6 +525,8 @@ struct Scheme {
 struct Core {
     scheme: Scheme,
     options: NewtonOptions,
+    /// The system's constant mass matrix, taken at construction (trait contract: `M` constant).
+    mass: SparseMass,
     layout: SystemLayout,
     lu: IterationSolver,
     s_values: Vec<f64>,
@@ -600,6 +613,7 @@ impl Core {
         Ok(Self {
             scheme,
             options,
+            mass: SparseMass::new(layout.pattern(), system.mass()),
             layout,
             lu,
             s_values: vec![0.0; nnz],
@@ -880,7 +894,7 @@ impl Core {
         for i in 0..self.layout.dof {
             self.dq[i] = self.q1[i] - self.q[i];
         }
-        csc_matvec(self.layout.pattern(), system.mass(), &self.dq, &mut m.m_dq);
+        self.mass.apply(&self.dq, &mut m.m_dq);
         // Discrete gradient (Gonzalez 1996) in the mass metric: the conservative mean force
         // ½(Q_c,n + Q_c,n+1) + μ M Δq does exactly the work −ΔV on Δq.
         let (mut den, mut work, mut magnitude) = (0.0, 0.0, 0.0);
@@ -930,16 +944,10 @@ impl Core {
         }
     }
 
-    fn newton(
-        &mut self,
-        system: &mut dyn SecondOrderSystem,
-        h: f64,
-        stats: &mut StepStats,
-        strategy: NewtonStrategy,
-    ) -> Result<(), StepError> {
-        let n = self.layout.dof;
-        let Scheme { beta, gamma, c, alpha_e, separate_acc, mean_value, dissipation } = self.scheme;
-        let coeffs = if mean_value {
+    /// The iteration matrix's coefficients at step `h` (without the mean-value forms' `μ` term).
+    fn iteration_coefficients(&self, h: f64) -> IterationCoefficients {
+        let Scheme { beta, gamma, c, alpha_e, mean_value, dissipation, .. } = self.scheme;
+        if mean_value {
             // ∂R/∂q_{n+1} = M/(h²(½+α)) + ½ K + ½ C/(h(½+α)) (+ the μ terms) = ½ S.
             let w = 0.5 + dissipation;
             IterationCoefficients { mass: 2.0 / (h * h * w), damping: 1.0 / (h * w), stiffness: 1.0 }
@@ -949,7 +957,19 @@ impl Core {
                 damping: gamma / (beta * h),
                 stiffness: 1.0,
             }
-        };
+        }
+    }
+
+    fn newton(
+        &mut self,
+        system: &mut dyn SecondOrderSystem,
+        h: f64,
+        stats: &mut StepStats,
+        strategy: NewtonStrategy,
+    ) -> Result<(), StepError> {
+        let n = self.layout.dof;
+        let Scheme { c, alpha_e, separate_acc, mean_value, .. } = self.scheme;
+        let coeffs = self.iteration_coefficients(h);
         let t_eval = if mean_value { self.t + h } else { self.t + (1.0 - alpha_e) * h };
         let (full, contraction_limit, refresh_after) = match strategy {
             NewtonStrategy::Full => (true, 1.0, 1),
@@ -993,7 +1013,7 @@ impl Core {
             for i in 0..n {
                 self.w[i] = c[0] * self.a1[i] + c[1] * self.a[i] + c[2] * self.acc[i];
             }
-            csc_matvec(self.layout.pattern(), system.mass(), &self.w, &mut self.r);
+            self.mass.apply(&self.w, &mut self.r);
             if mean_value {
                 self.mean_value_residual(system, t_eval, stats).map_err(StepError::Other)?;
             }
@@ -1006,9 +1026,10 @@ impl Core {
                 let it_coeffs = IterationCoefficients { mass: coeffs.mass - 2.0 * mu, ..coeffs };
                 iteration_matrix(it_coeffs, mass, &self.eval.damping, &self.eval.stiffness, &mut self.s_values)
                     .map_err(StepError::Other)?;
+                let kappa = residual_stiffness_weight(self.options.residual_tolerance);
                 for i in 0..n {
                     let d = self.layout.diag[i];
-                    let denom = (coeffs.mass * mass[d]).max(self.s_values[d].abs()) * (1.0 - alpha_e);
+                    let denom = (coeffs.mass * mass[d]).max(kappa * self.s_values[d].abs()) * (1.0 - alpha_e);
                     self.res_diag[i] = self.layout.inv_scale[i] / denom;
                 }
             }
@@ -1150,6 +1171,18 @@ impl Core {
     }
 }
 
+/// Weight κ of `|S_ii|` in the residual test's denominator `max(m M_ii, κ |S_ii|)`.
+///
+/// Rounding in an internal force is about `ε |S_ii| s_i` (a strain is computed to ε absolute),
+/// so with `D_i ≥ κ |S_ii|` the test's rounding floor is `ε/κ`; κ = 100 ε / tol keeps that floor
+/// a hundred times below the tolerance. Below that weight the mass term decides: the test then
+/// measures the force imbalance the way the mass sees it, which a stiff DOF's error cannot hide
+/// from (a Jacobi estimate `R_i/|S_ii|` is blind to a residual in a soft mode spread over stiff
+/// DOFs, the false convergence of modified Newton on a stiff rotating link, docs/solver.md).
+fn residual_stiffness_weight(residual_tolerance: f64) -> f64 {
+    (100.0 * f64::EPSILON / residual_tolerance).min(1.0)
+}
+
 /// [`SecondOrderSystem::potential`] at `q`, timed and counted as an evaluation; `None` is
 /// [`SolverError::Unsupported`].
 fn timed_potential(
@@ -1221,6 +1254,9 @@ macro_rules! delegate_integrator {
             }
             fn revert(&mut self) -> bool {
                 self.core.revert()
+            }
+            fn iteration_coefficients(&self, h: f64) -> Option<IterationCoefficients> {
+                Some(self.core.iteration_coefficients(h))
             }
         }
 

@@ -229,6 +229,39 @@ fn col_of(pattern: Pattern<'_>, k: usize) -> usize {
     pattern.col_ptr.partition_point(|&p| p <= k).saturating_sub(1)
 }
 
+/// The constant mass matrix with its structural zeros dropped: `M` shares the iteration
+/// matrix's pattern, but an ANCF mass couples only equal coordinate directions and no connector
+/// adds mass, so most of that pattern is zero in `M`. The product visits the nonzeros in the same
+/// column order as [`csc_matvec`] on the full pattern, so the sums are bitwise the same.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct SparseMass {
+    col_ptr: Vec<usize>,
+    row_idx: Vec<usize>,
+    values: Vec<f64>,
+}
+
+impl SparseMass {
+    /// Keeps the nonzero entries of `values` on `pattern`.
+    pub(crate) fn new(pattern: Pattern<'_>, values: &[f64]) -> Self {
+        let mut out = Self { col_ptr: vec![0], ..Self::default() };
+        for j in 0..pattern.col_ptr.len().saturating_sub(1) {
+            for k in pattern.col_ptr[j]..pattern.col_ptr[j + 1] {
+                if values[k] != 0.0 {
+                    out.row_idx.push(pattern.row_idx[k]);
+                    out.values.push(values[k]);
+                }
+            }
+            out.col_ptr.push(out.row_idx.len());
+        }
+        out
+    }
+
+    /// `y = M x`. No allocation.
+    pub(crate) fn apply(&self, x: &[f64], y: &mut [f64]) {
+        csc_matvec(Pattern { col_ptr: &self.col_ptr, row_idx: &self.row_idx }, &self.values, x, y);
+    }
+}
+
 /// y = A x for a matrix with values `values` on `pattern` (CSC). No allocation.
 pub(crate) fn csc_matvec(pattern: Pattern<'_>, values: &[f64], x: &[f64], y: &mut [f64]) {
     y.fill(0.0);
