@@ -233,6 +233,9 @@ pub struct BuiltScene {
     pub effects: Vec<String>,
     /// What was parsed but not assembled (an effect that is off) or is on with nothing to build.
     pub notes: Vec<String>,
+    /// Warnings about the input that did not stop the build, one line each naming its key (today
+    /// the FOLD reader's, [`FoldPattern::warnings`]); [`BuiltScene::summary`] lists them.
+    pub warnings: Vec<String>,
     /// Integrator and output settings.
     pub settings: RunSettings,
     /// The pattern's named node sets.
@@ -268,6 +271,9 @@ impl BuiltScene {
         s += &format!("assembled: {}\n", self.system.effects().join("; "));
         for n in &self.notes {
             s += &format!("note: {n}\n");
+        }
+        for w in &self.warnings {
+            s += &format!("warning: {w}\n");
         }
         s
     }
@@ -641,6 +647,10 @@ fn finish(scene: &Scene, options: BuildOptions, pm: PatternMesh) -> Result<Built
         probes,
         effects,
         notes,
+        warnings: match &scene.pattern {
+            PatternSpec::Fold(fp) => fp.warnings(),
+            _ => Vec::new(),
+        },
         settings: RunSettings { integrator: scene.integrator, output: scene.output },
         node_sets,
         crease_connectors,

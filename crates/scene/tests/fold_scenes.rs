@@ -286,3 +286,33 @@ fn fold_templates_build() {
     let missing = fold_template(skeleton, Path::new("/nonexistent/x.fold")).unwrap_err();
     assert!(missing.to_string().contains("x.fold"), "{missing}");
 }
+
+/// What the FOLD reader warns about reaches the built scene (and its summary), naming the scene
+/// key, the file and the FOLD key with its index; a clean file has none.
+#[test]
+fn fold_warnings_reach_the_built_scene() {
+    let dir = temp_dir("warnings");
+    // A valley at −90° (wrong sign) and a repeated diagonal (merged).
+    let odd = two_triangles("")
+        .replace("[0, 2]],", "[0, 2], [2, 0]],")
+        .replace(r#""V"]"#, r#""V", "V"]"#)
+        .replace("90]", "-90, null]");
+    std::fs::write(dir.join("odd.fold"), odd).unwrap();
+    std::fs::write(dir.join("two.fold"), two_triangles("")).unwrap();
+    let keys = "element_size = \"5 mm\"\nunit = \"1 mm\"";
+    let built = build(&parse_in(&scene_text(&format!("file = \"odd.fold\"\n{keys}")), &dir).unwrap()).unwrap();
+    assert_eq!(built.warnings.len(), 2, "{:?}", built.warnings);
+    let file = dir.join("odd.fold").display().to_string();
+    let sign = format!("pattern.file: {file}: edges_foldAngle[4]: fold angle -90° has the wrong sign for assignment V");
+    assert!(built.warnings.contains(&sign), "{:?}", built.warnings);
+    let merged = built.warnings.iter().find(|w| w.contains("edges_vertices[5]") && w.contains("merged"));
+    assert!(merged.is_some(), "{:?}", built.warnings);
+    let summary = built.summary();
+    for w in &built.warnings {
+        assert!(summary.contains(&format!("warning: {w}\n")), "{summary}");
+    }
+    let clean = build(&parse_in(&scene_text(&format!("file = \"two.fold\"\n{keys}")), &dir).unwrap()).unwrap();
+    assert!(clean.warnings.is_empty(), "{:?}", clean.warnings);
+    assert!(!clean.summary().contains("warning:"));
+    let _ = std::fs::remove_dir_all(&dir);
+}

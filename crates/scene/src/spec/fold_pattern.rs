@@ -87,6 +87,15 @@ impl FoldPattern {
         facets
     }
 
+    /// What the FOLD reader accepted but noticed ([`Frame::warnings`]: merged duplicate edges,
+    /// fold angles whose sign disagrees with M/V/F, loose edges, inconsistent face orientation,
+    /// ...), one line each, naming the scene key, the file and the FOLD key with its index:
+    /// `pattern.file: x.fold: edges_foldAngle[4]: fold angle -90° has the wrong sign for assignment V`.
+    pub fn warnings(&self) -> Vec<String> {
+        let file = self.file.display();
+        self.frame.warnings().iter().map(|w| format!("pattern.file: {file}: {w}")).collect()
+    }
+
     /// The `origami check` lines of the pattern: file, faces by polygon size, creases by
     /// assignment, vertex degrees, mesh size.
     pub fn report(&self) -> String {
