@@ -88,12 +88,46 @@ pub enum FoldMeshError {
         /// The tolerance.
         limit: f64,
     },
+    /// `reference = "fold-angles"`: the faces folded by `edges_foldAngle` do not close up — two
+    /// faces place a vertex apart, or an edge the spanning tree did not cross joins its faces at
+    /// another angle than its own.
+    #[error("pattern.file = {file:?}: {}", open_text(*vertex, *faces, *edge, *gap, *limit))]
+    FoldAnglesOpen {
+        /// The file as named in the scene.
+        file: String,
+        /// The vertex placed apart.
+        vertex: usize,
+        /// The two faces that place it (with `edge`: the face the spanning tree placed, and the
+        /// face across `edge` that holds the vertex).
+        faces: [usize; 2],
+        /// The edge (not crossed by the spanning tree) joining them, if the gap is across one.
+        edge: Option<usize>,
+        /// Distance between the two placements (file units).
+        gap: f64,
+        /// The tolerance (file units).
+        limit: f64,
+    },
     /// `reference = "flat"`: the vertices do not span a plane (all on a line).
     #[error("pattern.file = {file:?}: the vertices do not span a plane")]
     NoPlane {
         /// The file as named in the scene.
         file: String,
     },
+}
+
+fn open_text(vertex: usize, faces: [usize; 2], edge: Option<usize>, gap: f64, limit: f64) -> String {
+    let how = match edge {
+        None => format!("faces {} and {} place it {gap:.3e} apart", faces[0], faces[1]),
+        Some(e) => format!(
+            "face {} turned from face {} about edge {e} by its fold angle puts it {gap:.3e} from where the \
+             faces around the loop do",
+            faces[1], faces[0]
+        ),
+    };
+    format!(
+        "the fold angles do not close at vertex {vertex}: {how}, above 1e-6 × the sheet diagonal = {limit:.3e} \
+         (edges_foldAngle must describe one rigid folded state)"
+    )
 }
 
 /// What is wrong with one face (see [`FoldMeshError::Face`]).

@@ -2,7 +2,8 @@
 //!
 //! [`mesh_frame`] takes a [`Frame`] and one 3D reference position per FOLD vertex (already in its
 //! stress-free planar reference: [`flat_reference`] projects the sheet onto its best-fit plane,
-//! [`folded_reference`] each face onto its own plane) and returns a [`FoldMesh`]: nodes with their
+//! [`folded_reference`] each face onto its own plane, [`fold_angle_reference`] folds the flat sheet
+//! rigidly by `edges_foldAngle`) and returns a [`FoldMesh`]: nodes with their
 //! provenance, quads with their face, the nodes along every FOLD edge side by side, and the scene's
 //! node sets. It is pure geometry: no DOF, element or crease connector is built here.
 //!
@@ -69,12 +70,14 @@ mod ear_clip;
 mod error;
 mod geometry;
 mod reference;
+mod rigid_fold;
 mod split;
 #[cfg(test)]
 mod tests;
 
 pub use error::{FaceProblem, FoldMeshError};
 pub use reference::{flat_reference, folded_reference};
+pub use rigid_fold::{edge_fold_angle, fold_angle_reference, Placement, RigidFolding, CLOSURE_TOLERANCE};
 
 use build::Builder;
 use fold_format::{Assignment, Frame};

@@ -4,6 +4,7 @@
 mod properties;
 mod reference_files;
 mod rejections;
+mod rigid_fold;
 mod shapes;
 
 use super::geometry::{cross, dot, newell, sub};
