@@ -38,7 +38,14 @@ pub struct SparseCholesky {
     factor: Vec<f64>,
     scratch: MemBuffer,
     factored: bool,
+    /// Threads of the numeric factorization (the solve stays sequential: it is memory bound).
+    par: Par,
 }
+
+/// Factor size (stored entries of L) from which the numeric factorization runs on rayon's
+/// threads. Below it the dense supernode updates are too small to pay for the scheduling (the
+/// 375-DOF simple fold has ~5e4 entries; a 16×16-cell Miura-ori ~1e7).
+pub const PARALLEL_FACTOR_NNZ: usize = 2_000_000;
 
 impl std::fmt::Debug for SparseCholesky {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
@@ -74,6 +81,14 @@ impl SparseCholesky {
     /// Symbolic analysis (AMD ordering, supernodal structure) of a structurally symmetric
     /// `pattern` of size `dof`.
     pub fn new(dof: usize, pattern: Pattern<'_>) -> Result<Self, SolverError> {
+        Self::with_threads(dof, pattern, None)
+    }
+
+    /// [`new`](Self::new) with the factorization's parallelism chosen by the caller
+    /// (`Some(true)`: rayon, `Some(false)`: sequential) instead of by [`PARALLEL_FACTOR_NNZ`].
+    /// Both give bitwise the same factor: faer's parallel supernodal kernels split the work by
+    /// output block, not by the order of the sums (tested).
+    pub fn with_threads(dof: usize, pattern: Pattern<'_>, parallel: Option<bool>) -> Result<Self, SolverError> {
         validate_pattern(dof, pattern)?;
         let mirror = transpose_positions(pattern).map_err(|(i, j)| {
             SolverError::InvalidPattern(format!("pattern is not symmetric: ({j}, {i}) present, ({i}, {j}) missing"))
@@ -102,8 +117,10 @@ impl SparseCholesky {
             factorize_symbolic_cholesky(sym, Side::Lower, SymmetricOrdering::Amd, params)
                 .map_err(|e| SolverError::Factorization(format!("symbolic Cholesky: {e:?}")))?
         };
+        let parallel = parallel.unwrap_or(symbolic.len_val() >= PARALLEL_FACTOR_NNZ);
+        let par = if parallel { Par::rayon(0) } else { Par::Seq };
         let req = StackReq::or(
-            symbolic.factorize_numeric_llt_scratch::<f64>(Par::Seq, Spec::<LltParams, f64>::default()),
+            symbolic.factorize_numeric_llt_scratch::<f64>(par, Spec::<LltParams, f64>::default()),
             symbolic.solve_in_place_scratch::<f64>(1, Par::Seq),
         );
         let scratch = MemBuffer::try_new(req)
@@ -120,6 +137,7 @@ impl SparseCholesky {
             factor,
             scratch,
             factored: false,
+            par,
         })
     }
 
@@ -172,7 +190,7 @@ impl SparseCholesky {
             a,
             Side::Lower,
             LltRegularization::default(),
-            Par::Seq,
+            self.par,
             stack,
             Spec::default(),
         );
@@ -235,6 +253,57 @@ mod tests {
             }
         }
         y
+    }
+
+    /// A `g × g` grid of nodes with `b` unknowns each, every node coupled to its 8 neighbours
+    /// (a plate-like stencil): SPD, with dense supernodes once ordered.
+    fn grid_blocks(g: usize, b: usize) -> (usize, Vec<usize>, Vec<usize>, Vec<f64>) {
+        let n = g * g * b;
+        let (mut cp, mut ri, mut v) = (vec![0], vec![], vec![]);
+        for j in 0..n {
+            let node = j / b;
+            let (xj, yj) = ((node % g) as i64, (node / g) as i64);
+            let mut rows = vec![];
+            for dy in -1..=1i64 {
+                for dx in -1..=1i64 {
+                    let (x, y) = (xj + dx, yj + dy);
+                    if (0..g as i64).contains(&x) && (0..g as i64).contains(&y) {
+                        let m = (y as usize) * g + x as usize;
+                        rows.extend((0..b).map(|c| m * b + c));
+                    }
+                }
+            }
+            rows.sort_unstable();
+            for i in rows {
+                ri.push(i);
+                let h = ((i * 7919 + j * 104_729) % 1000) as f64 / 1000.0;
+                v.push(if i == j { 40.0 * b as f64 } else { -0.5 + 0.1 * h });
+            }
+            cp.push(ri.len());
+        }
+        // Symmetrise the off-diagonal values (the pattern is symmetric).
+        let mirror = transpose_positions(Pattern { col_ptr: &cp, row_idx: &ri }).unwrap();
+        let sym: Vec<f64> = (0..v.len()).map(|k| 0.5 * (v[k] + v[mirror[k]])).collect();
+        (n, cp, ri, sym)
+    }
+
+    #[test]
+    fn parallel_factorization_is_bitwise_the_sequential_one() {
+        // 40 × 40 nodes × 9 unknowns = 14,400 DOF: supernodes of hundreds of columns, so faer's
+        // parallel kernels really split the work.
+        let (n, cp, ri, v) = grid_blocks(40, 9);
+        let pattern = Pattern { col_ptr: &cp, row_idx: &ri };
+        let mut seq = SparseCholesky::with_threads(n, pattern, Some(false)).unwrap();
+        let mut par = SparseCholesky::with_threads(n, pattern, Some(true)).unwrap();
+        seq.factorize(&v).unwrap();
+        par.factorize(&v).unwrap();
+        assert!(seq.factor_nnz() > 1_000_000, "factor too small to test threads: {}", seq.factor_nnz());
+        assert!(seq.factor.iter().zip(&par.factor).all(|(a, b)| a.to_bits() == b.to_bits()), "factors differ");
+        let rhs: Vec<f64> = (0..n).map(|i| (i as f64 * 0.37).sin()).collect();
+        let (mut a, mut b) = (rhs.clone(), rhs);
+        seq.solve_in_place(&mut a).unwrap();
+        par.solve_in_place(&mut b).unwrap();
+        assert!(a.iter().zip(&b).all(|(x, y)| x.to_bits() == y.to_bits()), "solutions differ");
     }
 
     #[test]
