@@ -376,16 +376,20 @@ fn fold_sheet(fp: &FoldPattern) -> Result<PatternMesh> {
     }
     // A folded reference projects each face onto its own plane and averages the shared vertices:
     // its facets are planar to round-off of the file's coordinates, not of the sheet's size.
+    // A fold-angles reference places each vertex by the mean of its faces' placements, which agree
+    // to 1e-6 of the sheet size (the closure tolerance), not to round-off.
     let options = match fp.reference {
         FoldReference::Flat => SharingOptions::default(),
-        FoldReference::Folded => SharingOptions { tolerance: FOLDED_SHARING_TOLERANCE, ..SharingOptions::default() },
+        FoldReference::Folded | FoldReference::FoldAngles => {
+            SharingOptions { tolerance: FOLDED_SHARING_TOLERANCE, ..SharingOptions::default() }
+        }
     };
     let mesh = sheet.build(&options).map_err(|e| build_err("pattern.file (sharing the nodes)", e))?;
     Ok(PatternMesh { mesh, sets: fp.mesh.sets.clone() })
 }
 
-/// Relative geometric tolerance of the node sharing for `reference = "folded"` (the default 1e-9
-/// is kept for flat references and the generated patterns).
+/// Relative geometric tolerance of the node sharing for `reference = "folded"` and
+/// `"fold-angles"` (the default 1e-9 is kept for flat references and the generated patterns).
 pub const FOLDED_SHARING_TOLERANCE: f64 = 1e-5;
 
 /// The mesh of a generated pattern (plate, simple fold, Miura-ori).

@@ -52,7 +52,8 @@ pub fn fold_template(skeleton: &str, fold_file: &Path) -> Result<String> {
     let elements = elements.ok_or_else(|| io(&"no element size keeps the mesh within MAX_ELEMENTS"))?;
     let support = central_face(&frame);
     let normal = match reference {
-        FoldReference::Flat => frame.sheet_plane().map_or([0.0, 0.0, 1.0], |p| p.normal),
+        // (The template never chooses fold-angles; face 0 of that reference keeps the flat plane.)
+        FoldReference::Flat | FoldReference::FoldAngles => frame.sheet_plane().map_or([0.0, 0.0, 1.0], |p| p.normal),
         FoldReference::Folded => [0.0, 0.0, 1.0],
     };
     let big = (0..3).max_by(|&a, &b| normal[a].abs().total_cmp(&normal[b].abs())).unwrap_or(2);

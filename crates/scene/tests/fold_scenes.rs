@@ -4,6 +4,7 @@
 //! `squaretwist.fold` with `"folded"`); broken FOLD scenes name the key and line.
 
 use fold_format::Fold;
+use origami_patterns::fold_mesh::NodeOrigin;
 use origami_scene::{build, fold_template, parse, parse_in, BuiltScene, FoldReference, PatternSpec, Scene, SceneError};
 use std::path::{Path, PathBuf};
 
@@ -223,6 +224,18 @@ fn relative_file_units_and_sets() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// The square split at its centre into four triangles, every diagonal a valley at 90°: a
+/// degree-4 vertex that no rigid fold closes.
+fn four_valleys() -> String {
+    r#"{"file_spec": 1.2,
+  "vertices_coords": [[0, 0], [10, 0], [10, 10], [0, 10], [5, 5]],
+  "edges_vertices": [[0, 1], [1, 2], [2, 3], [3, 0], [0, 4], [1, 4], [2, 4], [3, 4]],
+  "edges_assignment": ["B", "B", "B", "B", "V", "V", "V", "V"],
+  "edges_foldAngle": [null, null, null, null, 90, 90, 90, 90],
+  "faces_vertices": [[0, 1, 4], [1, 2, 4], [2, 3, 4], [3, 0, 4]]}"#
+        .to_string()
+}
+
 #[test]
 fn broken_fold_scenes_name_the_key() {
     let dir = temp_dir("errors");
@@ -230,6 +243,8 @@ fn broken_fold_scenes_name_the_key() {
     // An out-of-range index in a FOLD file, and a file that is not JSON.
     std::fs::write(dir.join("bad.fold"), two_triangles("").replace("[0, 2, 3]]", "[0, 2, 7]]")).unwrap();
     std::fs::write(dir.join("junk.fold"), "{ not json").unwrap();
+    std::fs::write(dir.join("open.fold"), four_valleys()).unwrap();
+    std::fs::write(dir.join("folded.fold"), two_triangles("").replace("[0, 10]]", "[0, 10, 3]]")).unwrap();
     let ok = "element_size = \"5 mm\"\nunit = \"1 mm\"";
     let two = |extra: &str| format!("file = \"two.fold\"\n{extra}");
     // (pattern keys, key named, text at the line named, words in the message)
@@ -247,7 +262,20 @@ fn broken_fold_scenes_name_the_key() {
         (two("element_size = \"1 um\"\nunit = \"1 mm\""), "pattern.element_size", "element_size", &["at most"]),
         (two(&format!("{ok}\ncells = [2, 2]")), "pattern.cells", "cells", &["fold"]),
         (two(&format!("{ok}\nreference = \"bent\"")), "pattern.reference", "reference", &["flat"]),
-        (two(&format!("{ok}\nreference = \"fold-angles\"")), "pattern.reference", "reference", &["not yet supported"]),
+        // Four valleys at 90° around one vertex do not close (fold_angle_reference).
+        (
+            format!("file = \"open.fold\"\n{ok}\nreference = \"fold-angles\""),
+            "pattern.reference",
+            "reference",
+            &["do not close at vertex", "open.fold"],
+        ),
+        // A folded form is no crease pattern to fold.
+        (
+            format!("file = \"folded.fold\"\n{ok}\nreference = \"fold-angles\""),
+            "pattern.reference",
+            "reference",
+            &["not flat", "folds a flat crease pattern"],
+        ),
     ];
     for (pattern, key, needle, words) in cases {
         let e = pattern_error(&pattern, &dir, key, needle);
@@ -315,4 +343,79 @@ fn fold_warnings_reach_the_built_scene() {
     assert!(clean.warnings.is_empty(), "{:?}", clean.warnings);
     assert!(!clean.summary().contains("warning:"));
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// `reference = "fold-angles"` on the two triangles (a valley at 90°): the same stress-free state
+/// as the square folded by hand with `reference = "folded"` — positions, 90° rest angles at every
+/// crease node — with the flat pattern's labels.
+#[test]
+fn fold_angles_reference_folds_the_crease_pattern() {
+    let dir = temp_dir("fold-angles");
+    std::fs::write(dir.join("two.fold"), two_triangles(r#""frame_unit": "mm","#)).unwrap();
+    let z = 50f64.sqrt();
+    let by_hand = two_triangles(r#""frame_unit": "mm","#).replace("[0, 10]]", &format!("[5, 5, {z}]]"));
+    std::fs::write(dir.join("by-hand.fold"), by_hand).unwrap();
+    let scene = |file: &str, reference: &str| {
+        let src = scene_text(&format!("file = \"{file}\"\nelement_size = \"2.5 mm\"\nreference = \"{reference}\""));
+        parse_in(&src, &dir).unwrap()
+    };
+    let angles = scene("two.fold", "fold-angles");
+    let fold = fold_of(&angles);
+    assert_eq!(fold.reference, FoldReference::FoldAngles);
+    assert!(fold.report().contains("reference fold-angles"), "{}", fold.report());
+    let (a, b) = (build(&angles).unwrap(), build(&scene("by-hand.fold", "folded")).unwrap());
+    let (ma, mb) = (a.system.model(), b.system.model());
+    assert_eq!(ma.nodes().len(), mb.nodes().len());
+    assert_eq!(a.system.dof_total(), b.system.dof_total());
+    for (p, q) in ma.nodes().iter().zip(mb.nodes()) {
+        assert!((p.reference - q.reference).norm() < 1e-15, "{:?} vs {:?}", p.reference, q.reference);
+        // Labels: the flat pattern's, inside the 10 mm square.
+        let label = p.flat.expect("a sheet node has a flat label");
+        assert!(label.iter().all(|x| (-1e-15..=0.01 + 1e-15).contains(x)), "{label:?}");
+    }
+    let vertex3 = a.node_sets["vertex-3"][0];
+    let label = ma.nodes()[vertex3].flat.unwrap();
+    assert!(label[0].abs() < 1e-15 && (label[1] - 0.01).abs() < 1e-15, "{label:?}");
+    assert!((ma.nodes()[vertex3].reference.z - z * 1e-3).abs() < 1e-15);
+    assert_eq!(a.crease_connectors.len(), b.crease_connectors.len());
+    for (c, d) in a.crease_connectors.iter().zip(&b.crease_connectors) {
+        assert!((c.rest_angle - std::f64::consts::FRAC_PI_2).abs() < 1e-12, "{}°", c.rest_angle.to_degrees());
+        assert!((c.rest_angle - d.rest_angle).abs() < 1e-12);
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The reference files whose `edges_foldAngle` describe one rigid state build with
+/// `reference = "fold-angles"`, every crease resting at its file angle (±180° ones at ±π).
+#[test]
+fn reference_files_fold_to_their_angles() {
+    if reference_files().is_empty() {
+        return;
+    }
+    for name in ["panels-6x2-90deg.fold", "waterbombBase.fold"] {
+        let src = reference_scene(name).replace("reference = \"flat\"", "reference = \"fold-angles\"");
+        let scene = parse(&src).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let fold = fold_of(&scene).clone();
+        let built = build(&scene).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let model = built.system.model();
+        let mut checked = 0;
+        for c in &built.crease_connectors {
+            // Crease nodes inside a FOLD edge (at a vertex several edges meet).
+            let node = model.crease_nodes()[c.crease_node].node;
+            let NodeOrigin::Edge { edge, .. } = fold.mesh.nodes[node].origin else {
+                continue;
+            };
+            let want = fold.frame.edges()[edge].fold_angle.unwrap_or(0.0).to_radians();
+            let diff = tsda::wrap_angle(c.rest_angle - want);
+            let (rest, file) = (c.rest_angle.to_degrees(), want.to_degrees());
+            assert!(
+                diff.abs() < 1e-6,
+                "{name}: crease node {} on edge {edge} rests at {rest}°, the file says {file}°",
+                c.crease_node
+            );
+            checked += 1;
+        }
+        assert!(checked > 0, "{name}");
+        println!("{name}: fold-angles reference, {} crease TSDAs at their file angles", checked);
+    }
 }

@@ -6,7 +6,7 @@ use crate::error::{Result, SceneError};
 use crate::raw::{RawPattern, V};
 use crate::units::Dimension;
 use fold_format::{Assignment, Fold, FoldError, Frame, InputDimension, Summary};
-use origami_patterns::fold_mesh::{self, FoldMesh, FoldMeshError};
+use origami_patterns::fold_mesh::{self, FoldMesh, FoldMeshError, Placement};
 use std::path::PathBuf;
 use std::sync::Arc;
 use toml::{Spanned, Value};
@@ -19,6 +19,9 @@ pub enum FoldReference {
     /// `"folded"`: the frame's 3D coordinates, each face projected onto its own plane; rest angles
     /// from that geometry.
     Folded,
+    /// `"fold-angles"`: the flat pattern folded rigidly by `edges_foldAngle`
+    /// ([`fold_mesh::fold_angle_reference`]: face 0 in place); rest angles from that geometry.
+    FoldAngles,
 }
 
 impl FoldReference {
@@ -27,6 +30,7 @@ impl FoldReference {
         match self {
             FoldReference::Flat => "flat",
             FoldReference::Folded => "folded",
+            FoldReference::FoldAngles => "fold-angles",
         }
     }
 }
@@ -48,6 +52,9 @@ pub struct FoldPattern {
     pub frame: Frame,
     /// The mesh of the reference geometry, in metres (node indices are the model's).
     pub mesh: FoldMesh,
+    /// For `reference = "fold-angles"`: every face's rigid placement, flat sheet → reference
+    /// (translation in metres); `None` otherwise.
+    pub placements: Option<Vec<Placement>>,
 }
 
 impl FoldPattern {
@@ -176,14 +183,7 @@ pub(super) fn read(cx: &Cx, line: usize, r: &RawPattern) -> Result<PatternSpec> 
         Some(v) => match cx.choice("pattern.reference", v, &["flat", "folded", "fold-angles"])? {
             "flat" => FoldReference::Flat,
             "folded" => FoldReference::Folded,
-            _ => {
-                return Err(cx.invalid(
-                    "pattern.reference",
-                    cx.line(v),
-                    "\"fold-angles\" (the flat pattern folded rigidly by edges_foldAngle) is not yet supported; \
-                     use \"flat\" or \"folded\"",
-                ))
-            }
+            _ => FoldReference::FoldAngles,
         },
     };
 
@@ -206,19 +206,29 @@ pub(super) fn read(cx: &Cx, line: usize, r: &RawPattern) -> Result<PatternSpec> 
     let element_size = cx.positive("pattern.element_size", size_v, Dimension::LENGTH)?;
     let size_line = cx.line(size_v);
 
-    let positions = match reference {
-        FoldReference::Flat => fold_mesh::flat_reference(&frame, &shown),
-        FoldReference::Folded => fold_mesh::folded_reference(&frame, &shown),
+    let (positions, placements) = match reference {
+        FoldReference::Flat => (fold_mesh::flat_reference(&frame, &shown), None),
+        FoldReference::Folded => (fold_mesh::folded_reference(&frame, &shown), None),
+        FoldReference::FoldAngles => match fold_mesh::fold_angle_reference(&frame, &shown) {
+            Ok(folding) => (Ok(folding.positions), Some(folding.placements)),
+            Err(e) => (Err(e), None),
+        },
     };
+    let reference_line = r.reference.as_ref().map_or(line, |v| cx.line(v));
     let positions = positions.map_err(|e| match e {
         FoldMeshError::NotFlat { .. } => cx.invalid(
             "pattern.reference",
-            r.reference.as_ref().map_or(line, |v| cx.line(v)),
-            format!("{e} (a folded form needs reference = \"folded\")"),
+            reference_line,
+            match reference {
+                FoldReference::FoldAngles => format!("{e} (\"fold-angles\" folds a flat crease pattern)"),
+                _ => format!("{e} (a folded form needs reference = \"folded\")"),
+            },
         ),
+        FoldMeshError::FoldAnglesOpen { .. } => cx.invalid("pattern.reference", reference_line, e.to_string()),
         e => bad_file(&e),
     })?;
     let positions: Vec<[f64; 3]> = positions.iter().map(|p| p.map(|x| x * metres_per_unit)).collect();
+    let placements = placements.map(|list| list.iter().map(|p| p.scaled(metres_per_unit)).collect());
     if let Some(v) = positions.iter().position(|p| !p.iter().all(|x| x.is_finite())) {
         return Err(cx.invalid("pattern.unit", line, format!("vertex {v} is not finite in metres")));
     }
@@ -252,6 +262,7 @@ pub(super) fn read(cx: &Cx, line: usize, r: &RawPattern) -> Result<PatternSpec> 
         metres_per_unit,
         frame,
         mesh,
+        placements,
     })))
 }
 
@@ -269,17 +280,30 @@ fn polygon_area(face: &[usize], x: &[[f64; 3]]) -> f64 {
 
 /// Flat-pattern labels of the mesh nodes (output and `near` lookups; not used by the sharing
 /// rules): x, y of 2D files; the sheet plane's in-plane coordinates of a flat 3D reference; x, y
-/// of a folded reference.
+/// of a folded reference. A `fold-angles` reference is unfolded first (each node by the placement
+/// of a face it belongs to), so its labels are the flat pattern's.
 pub(crate) fn flat_labels(p: &FoldPattern) -> Vec<[f64; 2]> {
-    let plane = (p.reference == FoldReference::Flat && p.frame.input_dimension() != InputDimension::Two)
-        .then(|| p.frame.sheet_plane())
-        .flatten();
+    let flat_3d = p.reference != FoldReference::Folded && p.frame.input_dimension() != InputDimension::Two;
+    let plane = flat_3d.then(|| p.frame.sheet_plane()).flatten();
+    let mut face_of = vec![None; p.mesh.nodes.len()];
+    for q in &p.mesh.quads {
+        for &n in &q.nodes {
+            face_of[n].get_or_insert(q.face);
+        }
+    }
     p.mesh
         .nodes
         .iter()
-        .map(|n| match &plane {
-            Some(plane) => plane.in_plane(n.position),
-            None => [n.position[0], n.position[1]],
+        .zip(face_of)
+        .map(|(n, face)| {
+            let x = match (&p.placements, face) {
+                (Some(placements), Some(f)) => placements[f].flat_of(n.position),
+                _ => n.position,
+            };
+            match &plane {
+                Some(plane) => plane.in_plane(x),
+                None => [x[0], x[1]],
+            }
         })
         .collect()
 }
