@@ -1,24 +1,17 @@
-//! `origami` — run, check and create ancf-origami scenes.
+//! `origami` — run, check and create ancf-origami scenes (a command line over `origami-run`).
 //!
 //! ```text
-//! origami run SCENE.toml [--out DIR] [--quiet]   integrate a scene, stream results into DIR
-//! origami check SCENE.toml                       parse and build a scene, print its size and effects
-//! origami new KIND                               print a documented template scene
-//!                                                (plate | simple-fold | miura-ori | pendulum)
-//! origami new fold FILE.fold                     print a documented scene for a FOLD file
+//! origami run SCENE.toml [--out DIR] [--quiet] [--set KEY=VALUE]...   integrate a scene into DIR
+//! origami check SCENE.toml [--set KEY=VALUE]...                        parse and build, print size and effects
+//! origami new KIND                                                     print a documented template scene
+//! origami new fold FILE.fold                                           print a scene for a FOLD file
 //! ```
 //!
-//! Exit codes: 0 success, 2 invalid input (usage, unreadable or invalid scene: the message names
-//! the key and line), 1 a run that failed (the message gives the time, residual and worst DOF;
-//! everything up to the last good step stays on disk).
+//! Exit codes: 0 success; 2 invalid input (usage, unreadable or invalid scene: the message names
+//! the key and shows the line); 1 a run that failed (the message gives the time, residual and
+//! worst DOF; everything up to the last good step stays on disk); 130 a run stopped by Ctrl-C or
+//! SIGTERM (summary.json says `interrupted` and the time reached).
 
-/// `eprint!` that ignores a closed stderr instead of panicking.
-macro_rules! err_text {
-    ($($t:tt)*) => {{
-        use std::io::Write as _;
-        let _ = write!(std::io::stderr(), $($t)*);
-    }};
-}
 /// `eprintln!` that ignores a closed stderr instead of panicking.
 macro_rules! err_line {
     ($($t:tt)*) => {{
@@ -27,10 +20,12 @@ macro_rules! err_line {
     }};
 }
 
-mod output;
+mod check;
+mod diagnostic;
 mod run;
 mod templates;
 
+use clap::{Parser, Subcommand};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -41,149 +36,152 @@ pub enum CliError {
     Input(String),
     /// A run that failed: exit 1.
     Run(String),
+    /// A run stopped by a signal: exit 130.
+    Interrupted(String),
 }
 
-const USAGE: &str = "\
-usage:
-  origami run SCENE.toml [--out DIR] [--quiet]
-      integrate the scene; writes DIR/probes.csv, energy.csv, summary.json and
-      (unless [output] vtk = false) frames/frame_NNNNN.vtu with series.pvd.
-      DIR defaults to out/<scene name>.
+impl From<origami_run::RunError> for CliError {
+    fn from(e: origami_run::RunError) -> Self {
+        use origami_run::RunError;
+        match e {
+            RunError::Scene { path, text, error } => CliError::Input(diagnostic::scene_report(&path, &text, &error)),
+            RunError::ReadScene { .. } => CliError::Input(e.to_string()),
+            other => CliError::Run(other.to_string()),
+        }
+    }
+}
+
+const EXAMPLES: &str = "\
+Examples:
+  origami run SCENE.toml --out out/scene
+  origami run SCENE.toml --set integrator.time_step=\"0.2 ms\" --set output.vtk=false
   origami check SCENE.toml
-      parse and build the scene without running it; prints DOF counts and effects.
-  origami new KIND
-      print a documented template scene; KIND is one of: plate, simple-fold, miura-ori, pendulum.
-  origami new fold FILE.fold
-      print a documented scene for a FOLD crease pattern (its sizes, sets, an element size).
-  origami help | --help | --version
+  origami new simple-fold > fold.toml
 
-exit codes: 0 success, 2 invalid input, 1 failed run";
+Exit codes: 0 success, 2 invalid input, 1 failed run, 130 interrupted (Ctrl-C, SIGTERM)";
 
-fn parse_run(args: &[String]) -> Result<run::RunArgs, CliError> {
-    let mut scene = None;
-    let mut out = None;
-    let mut quiet = false;
-    let mut i = 0;
-    while i < args.len() {
-        let a = &args[i];
-        match a.as_str() {
-            "--quiet" | "-q" => quiet = true,
-            "--out" | "-o" => {
-                i += 1;
-                let dir = args.get(i).ok_or_else(|| CliError::Input("`--out` needs a folder".into()))?;
-                out = Some(PathBuf::from(dir));
-            }
-            s if s.starts_with("--out=") => out = Some(PathBuf::from(&s["--out=".len()..])),
-            s if s.starts_with('-') && s.len() > 1 => {
-                return Err(CliError::Input(format!("unknown option `{s}` for `run`\n{USAGE}")))
-            }
-            s => {
-                if scene.is_some() {
-                    return Err(CliError::Input(format!("unexpected argument `{s}`: give one scene file")));
-                }
-                scene = Some(PathBuf::from(s));
-            }
-        }
-        i += 1;
-    }
-    let scene = scene.ok_or_else(|| CliError::Input(format!("`run` needs a scene file\n{USAGE}")))?;
-    let out = out.unwrap_or_else(|| {
-        let stem = scene.file_stem().map_or("scene".into(), |s| s.to_string_lossy().to_string());
-        PathBuf::from("out").join(stem)
-    });
-    Ok(run::RunArgs { scene, out, quiet })
+/// Simulate origami folding with ANCF thin plates and crease springs.
+#[derive(Parser, Debug)]
+#[command(name = "origami", version, after_help = EXAMPLES, arg_required_else_help = true)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
 }
 
-fn check(args: &[String]) -> Result<String, CliError> {
-    let [path] = args else {
-        return Err(CliError::Input(format!("`check` needs exactly one scene file\n{USAGE}")));
-    };
-    let path = PathBuf::from(path);
-    let built = run::load_scene(&path)?;
-    let s = &built.system;
-    let mut text = format!("{}: ok\n", path.display());
-    if !built.title.is_empty() {
-        text += &format!("title: {}\n", built.title);
-    }
-    if let Some(fold) = &built.fold {
-        text += &fold.report();
-    }
-    text += &format!(
-        "DOF: {} total, {} free; {} plate elements, {} crease TSDAs, {} connectors\n",
-        s.dof_total(),
-        s.dof_free(),
-        s.model().elements().len(),
-        built.crease_connectors.len(),
-        s.model().connectors().len()
-    );
-    text += &format!(
-        "effects on: {}\n",
-        if built.effects.is_empty() { "none".to_string() } else { built.effects.join(", ") }
-    );
-    text += &format!("assembled: {}\n", s.effects().join("; "));
-    let i = built.settings.integrator;
-    text += &match i.kind {
-        origami_scene::IntegratorKind::GeneralizedAlpha { rho_inf } => format!(
-            "integrator: generalized-alpha (rho_inf {rho_inf}), step {} s, duration {} s\n",
-            i.time_step, i.duration
-        ),
-        origami_scene::IntegratorKind::Newmark { beta, gamma, energy_conserving, energy_dissipation } => format!(
-            "integrator: newmark (beta {beta}, gamma {gamma}{}), step {} s, duration {} s\n",
-            match (energy_conserving, energy_dissipation > 0.0) {
-                (true, false) => ", energy-conserving mean-value form".to_string(),
-                (true, true) => format!(", energy-decaying mean-value form, dissipation {energy_dissipation}"),
-                _ => String::new(),
-            },
-            i.time_step,
-            i.duration
-        ),
-        origami_scene::IntegratorKind::Static { load_steps } => {
-            format!("integrator: static, {load_steps} load steps (gravity and loads scaled by the load factor)\n")
-        }
-    };
-    for p in &built.probes {
-        text += &format!("probe `{}`: {:?} of {} nodes\n", p.name, p.kind, p.nodes.len());
-    }
-    for n in &built.notes {
-        text += &format!("note: {n}\n");
-    }
-    Ok(text.trim_end().to_string())
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Integrate a scene; writes DIR/probes.csv, energy.csv, summary.json and (unless
+    /// [output] vtk = false) frames/frame_NNNNN.vtu with series.pvd.
+    #[command(after_help = "Ctrl-C or SIGTERM stops after the current step: every file is flushed and \
+                            summary.json says `interrupted` (exit 130); a second one quits at once.")]
+    Run(RunArgs),
+    /// Parse and build a scene without running it; prints DOF counts and effects.
+    Check {
+        /// The scene file.
+        scene: PathBuf,
+        /// Override a scene key, validated like the file (repeatable).
+        #[arg(long = "set", value_name = "KEY=VALUE", value_parser = key_value)]
+        set: Vec<(String, String)>,
+    },
+    /// Print a documented template scene: plate, simple-fold, miura-ori, pendulum; or
+    /// `new fold FILE.fold` for a FOLD crease pattern.
+    New {
+        /// Template kind (plate | simple-fold | miura-ori | pendulum | fold).
+        kind: String,
+        /// The FOLD file (with `fold`).
+        file: Option<PathBuf>,
+    },
 }
 
-fn new(args: &[String]) -> Result<String, CliError> {
-    if let [kind, file] = args {
-        if kind == "fold" {
+/// Options of `origami run`.
+#[derive(clap::Args, Debug)]
+pub struct RunArgs {
+    /// The scene file.
+    pub scene: PathBuf,
+    /// Output folder [default: out/<scene name>].
+    #[arg(short, long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// No build summary and no progress bar.
+    #[arg(short, long)]
+    pub quiet: bool,
+    /// Override a scene key, validated like the file (repeatable), e.g.
+    /// `--set sheet.thickness="0.2 mm"` or `--set supports[0].kind=pinned`.
+    #[arg(long = "set", value_name = "KEY=VALUE", value_parser = key_value)]
+    pub set: Vec<(String, String)>,
+}
+
+impl RunArgs {
+    /// The output folder: `--out`, or `out/<scene file stem>`.
+    pub fn out_dir(&self) -> PathBuf {
+        self.out.clone().unwrap_or_else(|| {
+            let stem = self.scene.file_stem().map_or("scene".into(), |s| s.to_string_lossy().to_string());
+            PathBuf::from("out").join(stem)
+        })
+    }
+}
+
+/// `KEY=VALUE` of `--set`.
+fn key_value(s: &str) -> Result<(String, String), String> {
+    let (k, v) = s.split_once('=').ok_or_else(|| format!("`{s}` is not KEY=VALUE"))?;
+    if k.trim().is_empty() {
+        return Err(format!("`{s}` has no key"));
+    }
+    Ok((k.trim().to_string(), v.to_string()))
+}
+
+fn new(kind: &str, file: Option<&PathBuf>) -> Result<String, CliError> {
+    match (kind, file) {
+        ("fold", Some(file)) => {
             let skeleton = include_str!("../templates/fold.toml");
-            return origami_scene::fold_template(skeleton, std::path::Path::new(file))
+            origami_scene::fold_template(skeleton, file)
                 .map(|s| s.trim_end().to_string())
-                .map_err(|e| CliError::Input(format!("`new fold {file}`: {e}")));
+                .map_err(|e| CliError::Input(format!("`new fold {}`: {e}", file.display())))
         }
+        ("fold", None) => Err(CliError::Input("`new fold` needs a FOLD file: origami new fold FILE.fold".into())),
+        (_, Some(f)) => {
+            Err(CliError::Input(format!("unexpected argument `{}`: only `new fold` takes a file", f.display())))
+        }
+        (kind, None) => templates::template(kind).map(|s| s.trim_end().to_string()).ok_or_else(|| {
+            CliError::Input(format!("unknown template `{kind}`; available: {}", templates::KINDS.join(", ")))
+        }),
     }
-    let [kind] = args else {
-        return Err(CliError::Input(format!("`new` needs a kind: {}", templates::KINDS.join(", "))));
-    };
-    templates::template(kind).map(|s| s.trim_end().to_string()).ok_or_else(|| {
-        CliError::Input(format!("unknown template `{kind}`; available: {}", templates::KINDS.join(", ")))
-    })
+}
+
+/// A mistyped command gets the nearest one as a tip (within two edits), where clap's own
+/// similarity test finds none.
+fn with_suggestion(mut e: clap::Error) -> clap::Error {
+    use clap::error::{ContextKind, ContextValue, ErrorKind};
+    if e.kind() != ErrorKind::InvalidSubcommand || e.get(ContextKind::SuggestedSubcommand).is_some() {
+        return e;
+    }
+    let Some(ContextValue::String(typed)) = e.get(ContextKind::InvalidSubcommand).cloned() else { return e };
+    let command = <Cli as clap::CommandFactory>::command();
+    let nearest = command
+        .get_subcommands()
+        .map(|c| (strsim::damerau_levenshtein(&typed, c.get_name()), c.get_name().to_string()))
+        .filter(|(d, _)| *d <= 2)
+        .min();
+    if let Some((_, name)) = nearest {
+        e.insert(ContextKind::SuggestedSubcommand, ContextValue::Strings(vec![name]));
+    }
+    e
 }
 
 fn main() -> ExitCode {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    let result = match args.first().map(String::as_str) {
-        Some("run") => parse_run(&args[1..]).and_then(|a| run::run(&a)),
-        Some("check") => check(&args[1..]),
-        Some("new") => new(&args[1..]),
-        Some("help" | "--help" | "-h") => Ok(USAGE.to_string()),
-        Some("--version" | "-V") => Ok(format!("origami {}", env!("CARGO_PKG_VERSION"))),
-        Some(other) => Err(CliError::Input(format!("unknown command `{other}`\n{USAGE}"))),
-        None => Err(CliError::Input(USAGE.to_string())),
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        // Help and version go to stdout with exit 0, usage errors to stderr with exit 2.
+        Err(e) => with_suggestion(e).exit(),
+    };
+    let result = match &cli.command {
+        Command::Run(args) => run::run(args),
+        Command::Check { scene, set } => check::check(scene, set),
+        Command::New { kind, file } => new(kind, file.as_ref()),
     };
     match result {
         Ok(text) => {
-            {
-                use std::io::Write;
-                let _ = writeln!(std::io::stdout(), "{text}");
-            }
+            use std::io::Write;
+            let _ = writeln!(std::io::stdout(), "{text}");
             ExitCode::SUCCESS
         }
         Err(CliError::Input(msg)) => {
@@ -193,6 +191,10 @@ fn main() -> ExitCode {
         Err(CliError::Run(msg)) => {
             err_line!("{msg}");
             ExitCode::from(1)
+        }
+        Err(CliError::Interrupted(msg)) => {
+            err_line!("{msg}");
+            ExitCode::from(130)
         }
     }
 }

@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{origami, read_csv as csv, run_scene_file, stderr, stdout, summary};
+use common::{origami, read_csv as csv, run_scene_file, simple_fold, stderr, stdout, summary};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::Output;
@@ -191,53 +191,6 @@ fn series(out: &Path, points: usize, cells: usize) -> Vec<(f64, String)> {
 /// Checks the series index and every frame it lists; returns the number of frames.
 fn check_series(out: &Path, points: usize, cells: usize) -> usize {
     series(out, points, cells).len()
-}
-
-fn simple_fold(elements: &str, step: &str, duration: &str, extra_integrator: &str) -> String {
-    format!(
-        r#"
-title = "small simple fold"
-[sheet]
-youngs_modulus = "7.09 GPa"
-poisson_ratio = 0.187
-thickness = "0.127 mm"
-density = "1384 kg/m^3"
-[pattern]
-kind = "simple-fold"
-facet_length = "40 mm"
-facet_width = "20 mm"
-fold_angle = "60 deg"
-elements_per_facet = {elements}
-[creases]
-stiffness_per_length = "0.188 N/rad"
-damping_per_node = "2e-5 N*mm*s/rad"
-[[supports]]
-nodes = "top-edge"
-kind = "clamped"
-[[masses]]
-nodes = "bottom-edge"
-mass = "5.43 g"
-[effects]
-gravity = true
-masses = true
-crease_springs = true
-crease_damping = true
-[integrator]
-kind = "generalized-alpha"
-time_step = "{step}"
-duration = "{duration}"
-{extra_integrator}
-[[probes]]
-name = "marker"
-nodes = "bottom-edge-mid"
-[[probes]]
-name = "crease"
-kind = "fold-angle"
-nodes = "crease"
-[output]
-frame_interval = "1 ms"
-"#
-    )
 }
 
 #[test]
@@ -670,52 +623,4 @@ fn no_progress_bar_when_stderr_is_not_a_terminal_and_reruns_replace_frames() {
     assert!(!stderr(&o).contains('\r'), "no progress bar on a pipe: {:?}", stderr(&o));
     assert!(stderr(&o).contains("DOF"), "the build summary is shown without --quiet");
     assert_eq!(check_series(&out, 6, 2), 5);
-    let help = origami(&["help"]);
-    assert!(help.status.success() && stdout(&help).contains("origami run SCENE.toml"));
-}
-
-/// Ctrl-C (SIGINT) stops the run after the step in progress: exit 1, summary.json says so, and
-/// every table row and frame up to that step is on disk and complete.
-#[cfg(unix)]
-#[test]
-fn ctrl_c_stops_cleanly_and_keeps_everything() {
-    let dir = temp_dir("ctrl_c");
-    let path = dir.join("scene.toml");
-    let out = dir.join("out");
-    // Far longer than the test waits.
-    std::fs::write(&path, simple_fold("[2, 2]", "0.5 ms", "1000 s", "")).unwrap();
-    let child = std::process::Command::new(common::BIN)
-        .args(["run", path.to_str().unwrap(), "--out", out.to_str().unwrap(), "--quiet"])
-        .stdout(std::process::Stdio::piped())
-        .stderr(std::process::Stdio::piped())
-        .spawn()
-        .unwrap();
-    // Wait for rows on disk: the run is under way (the handler is installed before the scene loads).
-    let started = std::time::Instant::now();
-    while std::fs::read_to_string(out.join("probes.csv")).map_or(true, |t| t.lines().count() < 20) {
-        assert!(started.elapsed().as_secs() < 120, "no rows after 120 s");
-        std::thread::sleep(std::time::Duration::from_millis(50));
-    }
-    let kill = std::process::Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();
-    assert!(kill.success());
-    let o = child.wait_with_output().unwrap();
-    let msg = stderr(&o);
-    assert_eq!(o.status.code(), Some(1), "{msg}");
-    assert!(msg.contains("failed: interrupted"), "{msg}");
-    assert!(msg.contains("all output up to the last good step is kept"), "{msg}");
-    let s = summary(&out);
-    assert_eq!(s["status"], "failed");
-    assert!(s["failure"].as_str().unwrap().contains("interrupted"), "{}", s["failure"]);
-    let accepted = s["accepted_steps"].as_u64().unwrap() as usize;
-    let (_, rows) = csv(&out.join("probes.csv"));
-    let (_, e) = csv(&out.join("energy.csv"));
-    assert_eq!(rows.len(), accepted + 1, "initial state + every accepted step");
-    assert_eq!(e.len(), rows.len());
-    assert_eq!(s["probe_rows"].as_u64().unwrap() as usize, rows.len());
-    let t_last = rows.last().unwrap()[0];
-    assert_eq!(t_last, s["final_time"].as_f64().unwrap());
-    // The last state is a frame too.
-    let frames = series(&out, 15, 8);
-    assert_eq!(frames.last().unwrap().0, t_last);
-    assert_eq!(s["frames"].as_u64().unwrap() as usize, frames.len());
 }

@@ -44,6 +44,7 @@
 mod build;
 mod error;
 mod fold_template;
+mod overrides;
 mod raw;
 mod spec;
 pub mod units;
@@ -54,6 +55,7 @@ pub use build::{
 };
 pub use error::{Result, SceneError};
 pub use fold_template::fold_template;
+pub use overrides::{apply_overrides, parse_with_overrides, Overridden};
 pub use spec::{
     parse, parse_in, ConnectorSpec, CreasesSpec, Effects, FoldPattern, FoldReference, IntegratorKind,
     IntegratorSettings, LoadKind, LoadSpec, MassSpec, MiuraState, NewtonKind, NodeSelection, NodeSet, OutputSettings,

@@ -54,8 +54,66 @@ pub fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
     (header, rows)
 }
 
-/// `summary.json` of a run.
+/// `summary.json` of a run, checked to read back as [`origami_run::RunSummary`] and to hold
+/// exactly what that type writes (no field lost or renamed).
 pub fn summary(out: &Path) -> serde_json::Value {
     let text = std::fs::read_to_string(out.join("summary.json")).expect("summary.json exists");
-    serde_json::from_str(&text).expect("summary.json is valid JSON")
+    let value: serde_json::Value = serde_json::from_str(&text).expect("summary.json is valid JSON");
+    let typed = origami_run::RunSummary::from_json(&text).expect("summary.json reads back as RunSummary");
+    assert_eq!(serde_json::to_value(&typed).unwrap(), value, "RunSummary round trip");
+    value
+}
+
+/// `summary.json` of a run as the typed summary.
+pub fn run_summary(out: &Path) -> origami_run::RunSummary {
+    origami_run::RunSummary::read(&out.join("summary.json")).expect("summary.json reads back as RunSummary")
+}
+
+/// A small simple-fold scene (seed §4.2 materials) with the given mesh, step, duration and extra
+/// `[integrator]` lines.
+pub fn simple_fold(elements: &str, step: &str, duration: &str, extra_integrator: &str) -> String {
+    format!(
+        r#"
+title = "small simple fold"
+[sheet]
+youngs_modulus = "7.09 GPa"
+poisson_ratio = 0.187
+thickness = "0.127 mm"
+density = "1384 kg/m^3"
+[pattern]
+kind = "simple-fold"
+facet_length = "40 mm"
+facet_width = "20 mm"
+fold_angle = "60 deg"
+elements_per_facet = {elements}
+[creases]
+stiffness_per_length = "0.188 N/rad"
+damping_per_node = "2e-5 N*mm*s/rad"
+[[supports]]
+nodes = "top-edge"
+kind = "clamped"
+[[masses]]
+nodes = "bottom-edge"
+mass = "5.43 g"
+[effects]
+gravity = true
+masses = true
+crease_springs = true
+crease_damping = true
+[integrator]
+kind = "generalized-alpha"
+time_step = "{step}"
+duration = "{duration}"
+{extra_integrator}
+[[probes]]
+name = "marker"
+nodes = "bottom-edge-mid"
+[[probes]]
+name = "crease"
+kind = "fold-angle"
+nodes = "crease"
+[output]
+frame_interval = "1 ms"
+"#
+    )
 }

@@ -11,7 +11,7 @@
 //!   with the closing tags, over the previous closing tags in a single write, so adding a frame costs
 //!   one small write however long the series is.
 
-use anyhow::{Context, Result};
+use crate::error::{Result, RunError};
 use base64::Engine as _;
 use std::fmt::Write as _;
 use std::fs::File;
@@ -37,12 +37,16 @@ impl Csv {
     /// Create (truncate) `path` and write the header (fields quoted where CSV needs it, e.g. a
     /// probe name with a comma), flushed at once.
     pub fn create(path: &Path, header: &[String]) -> Result<Self> {
-        let file = File::create(path).with_context(|| format!("cannot create {}", path.display()))?;
+        let file = File::create(path).map_err(RunError::io(path))?;
         let out = csv::WriterBuilder::new().buffer_capacity(CSV_BUFFER).from_writer(file);
         let mut csv = Csv { path: path.to_path_buf(), out, field: String::new(), rows: 0 };
-        csv.out.write_record(header).with_context(|| format!("cannot write {}", csv.path.display()))?;
+        csv.out.write_record(header).map_err(|e| csv.csv_error(e))?;
         csv.flush()?;
         Ok(csv)
+    }
+
+    fn csv_error(&self, source: csv::Error) -> RunError {
+        RunError::Csv { path: self.path.clone(), source }
     }
 
     /// Append one row of numbers (shortest round-trip formatting) to the buffer.
@@ -50,16 +54,16 @@ impl Csv {
         for v in values {
             self.field.clear();
             push_number(&mut self.field, *v);
-            self.out.write_field(&self.field).with_context(|| format!("cannot write {}", self.path.display()))?;
+            self.out.write_field(&self.field).map_err(|e| self.csv_error(e))?;
         }
-        self.out.write_record(None::<&[u8]>).with_context(|| format!("cannot write {}", self.path.display()))?;
+        self.out.write_record(None::<&[u8]>).map_err(|e| self.csv_error(e))?;
         self.rows += 1;
         Ok(())
     }
 
     /// Write the buffered rows to the file.
     pub fn flush(&mut self) -> Result<()> {
-        self.out.flush().with_context(|| format!("cannot write {}", self.path.display()))
+        self.out.flush().map_err(RunError::io(&self.path))
     }
 
     /// Data rows written so far.
@@ -80,20 +84,14 @@ pub fn push_number(out: &mut String, v: f64) {
 
 /// Write `contents` to a new file `path` (truncating an old one).
 pub fn write_file(path: &Path, contents: &[u8]) -> Result<()> {
-    File::create(path)
-        .and_then(|mut f| f.write_all(contents))
-        .with_context(|| format!("cannot write {}", path.display()))
+    File::create(path).and_then(|mut f| f.write_all(contents)).map_err(RunError::io(path))
 }
 
 /// Write `contents` to `path` atomically (temporary file in the same folder, then rename).
 pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<()> {
     let tmp = path.with_extension("tmp");
-    {
-        let mut f = File::create(&tmp).with_context(|| format!("cannot create {}", tmp.display()))?;
-        f.write_all(contents).with_context(|| format!("cannot write {}", tmp.display()))?;
-        f.flush()?;
-    }
-    std::fs::rename(&tmp, path).with_context(|| format!("cannot rename {} to {}", tmp.display(), path.display()))
+    File::create(&tmp).and_then(|mut f| f.write_all(contents).and(f.flush())).map_err(RunError::io(&tmp))?;
+    std::fs::rename(&tmp, path).map_err(RunError::io(path))
 }
 
 /// One frame's geometry and fields.
@@ -219,9 +217,8 @@ pub struct Series {
 impl Series {
     /// Create (truncate) `path` as an empty collection.
     pub fn create(path: &Path) -> Result<Self> {
-        let mut file = File::create(path).with_context(|| format!("cannot create {}", path.display()))?;
-        file.write_all(format!("{PVD_HEAD}{PVD_TAIL}").as_bytes())
-            .with_context(|| format!("cannot write {}", path.display()))?;
+        let mut file = File::create(path).map_err(RunError::io(path))?;
+        file.write_all(format!("{PVD_HEAD}{PVD_TAIL}").as_bytes()).map_err(RunError::io(path))?;
         Ok(Series { path: path.to_path_buf(), file, tail_at: PVD_HEAD.len() as u64, text: String::new() })
     }
 
@@ -236,7 +233,7 @@ impl Series {
         self.file
             .seek(SeekFrom::Start(self.tail_at))
             .and_then(|_| self.file.write_all(self.text.as_bytes()))
-            .with_context(|| format!("cannot write {}", self.path.display()))?;
+            .map_err(RunError::io(&self.path))?;
         self.tail_at += entry;
         Ok(())
     }
