@@ -9,7 +9,9 @@
 //! * [`miura_ori`]: `m × n` unit cells of the Miura-ori from `a`, `b`, `γ` and a fold state
 //!   (seed §4.3, Fig. 6; design note §6.6);
 //! * [`fold_mesh`]: any FOLD crease pattern's faces → a structured quad mesh with node provenance
-//!   and the scene's node sets (issue 12, item 2; pure geometry, no DOF).
+//!   and the scene's node sets (issue 12, item 2; pure geometry, no DOF); the flat sheet folded
+//!   by its fold angles ([`fold_mesh::fold_angle_reference`]);
+//! * [`Pattern::to_fold`]: a generated pattern written as a FOLD document.
 //!
 //! Every generator places each facet by a *rigid* map of the flat pattern, so the reference is a
 //! rigid fold: stress-free, with every crease's rest angle implied by the geometry.
@@ -18,6 +20,7 @@
 //! (0 = flat), valley positive, mountain negative.
 #![warn(missing_docs)]
 
+mod fold_document;
 pub mod fold_mesh;
 
 use ancf_assembly::{mesh_sheet, AssemblyError, CreaseSegment, FlatFacet, RigidPlacement, SheetMesh};
@@ -271,6 +274,22 @@ pub struct MiuraParameters {
     pub invert: bool,
     /// Elements per facet along `a` and along `b`.
     pub elements_per_facet: [usize; 2],
+}
+
+impl MiuraParameters {
+    /// The seed's 2 × 2-cell Miura-ori (§4.3, Fig. 6; `validation/scenes/miura-2x2.toml`): a = b = 20 mm,
+    /// γ = 60°, zigzag creases at 80° from flat, 3 × 3 elements per facet.
+    pub fn paper_2x2() -> Self {
+        MiuraParameters {
+            cells: [2, 2],
+            a: 0.02,
+            b: 0.02,
+            gamma: 60f64.to_radians(),
+            state: MiuraFoldState::ZigzagFoldAngle(80f64.to_radians()),
+            invert: false,
+            elements_per_facet: [3, 3],
+        }
+    }
 }
 
 fn miura_vertex(i: usize, j: usize, a: f64, b: f64, gamma: f64, h: f64) -> (/*flat*/ [f64; 2], /*folded*/ Vec3) {
