@@ -58,6 +58,8 @@ pub struct IterationSolver {
     lu: Option<SparseLu>,
     path: Option<FactorPath>,
     norm1: f64,
+    /// Largest relative skew part of the matrices the Cholesky path factorized (what it dropped).
+    max_skew: f64,
     counts: SolverCounts,
     work: [Vec<f64>; 2],
 }
@@ -91,6 +93,7 @@ impl IterationSolver {
             lu,
             path: None,
             norm1: 0.0,
+            max_skew: 0.0,
             counts: SolverCounts::default(),
             work: [vec![0.0; dof], vec![0.0; dof]],
         })
@@ -131,6 +134,12 @@ impl IterationSolver {
         self.norm1
     }
 
+    /// Largest relative skew part `max |S_ij − S_ji| / max |S_ij|` of the matrices factorized on
+    /// the Cholesky path so far: the size of what the symmetric factorization left out.
+    pub fn max_relative_skew(&self) -> f64 {
+        self.max_skew
+    }
+
     /// Drops the current factorization.
     pub fn invalidate(&mut self) {
         self.path = None;
@@ -144,6 +153,7 @@ impl IterationSolver {
         self.counts.factorizations += 1;
         self.norm1 = norm1(&self.col_ptr, values);
         if let Some(ch) = self.cholesky.as_mut() {
+            self.max_skew = self.max_skew.max(ch.relative_skew(values));
             match ch.factorize(values) {
                 Ok(()) => {
                     self.counts.cholesky += 1;
