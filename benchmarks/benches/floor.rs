@@ -1,0 +1,58 @@
+//! The floor of the README's main job (issue #11): the two pieces no Newton scheme can skip —
+//! one residual evaluation `Q(q, q̇, t)` of the whole scene (elements, crease TSDAs, masses,
+//! gravity) and one solve with the factorized iteration matrix — on the main job's own scene
+//! file, at its reference state. A step needs at least two residuals (one to correct, one to
+//! confirm) and two solves; `docs/performance.md` multiplies by the steps a 1 % answer needs.
+//! Run: `cargo bench -p ancf-benchmarks --bench floor`.
+use ancf_assembly::Output;
+use solver::iteration_solver::{FactorizationMethod, IterationSolver};
+use solver::linear::FactorizationKind;
+use solver::Pattern;
+
+fn main() {
+    divan::main();
+}
+
+/// `c_M` of generalized-α ρ∞ = 0.8 at the main job's step (0.1 ms), in 1/s².
+const MASS_COEFFICIENT: f64 = 3.9e8;
+
+fn main_job() -> origami_scene::BuiltScene {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../validation/scenes/simple-fold.toml");
+    let scene = origami_scene::Scene::from_file(path).expect("the main job's scene parses");
+    origami_scene::build(&scene).expect("the main job's scene builds")
+}
+
+#[divan::bench(sample_count = 50)]
+fn residual(bencher: divan::Bencher) {
+    let built = main_job();
+    let system = &built.system;
+    let (q, v) = (system.reference_free(), vec![0.0; system.dof_free()]);
+    let mut ws = system.workspace();
+    let mut f = vec![0.0; q.len()];
+    bencher.bench_local(|| {
+        let out = Output { force: &mut f, stiffness: None, damping: None };
+        system.evaluate(&mut ws, &q, &v, 0.0, out).expect("evaluates");
+    });
+}
+
+#[divan::bench(sample_count = 50)]
+fn solve(bencher: divan::Bencher) {
+    let built = main_job();
+    let system = &built.system;
+    let (q, v) = (system.reference_free(), vec![0.0; system.dof_free()]);
+    let mut ws = system.workspace();
+    let (mut f, mut k) = (vec![0.0; q.len()], vec![0.0; system.row_idx().len()]);
+    let out = Output { force: &mut f, stiffness: Some(&mut k), damping: None };
+    system.evaluate(&mut ws, &q, &v, 0.0, out).expect("evaluates");
+    let s: Vec<f64> = k.iter().zip(system.mass()).map(|(k, m)| k + MASS_COEFFICIENT * m).collect();
+    let pattern = Pattern { col_ptr: system.col_ptr(), row_idx: system.row_idx() };
+    let mut solver = IterationSolver::new(q.len(), pattern, FactorizationMethod::Cholesky, FactorizationKind::Auto)
+        .expect("symbolic analysis");
+    solver.factorize(&s).expect("positive definite");
+    let rhs: Vec<f64> = (0..q.len()).map(|i| (i as f64 * 0.37).sin()).collect();
+    let mut x = rhs.clone();
+    bencher.bench_local(|| {
+        x.copy_from_slice(&rhs);
+        solver.solve_in_place(&mut x).expect("solves");
+    });
+}
