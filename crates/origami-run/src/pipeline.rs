@@ -12,7 +12,8 @@ use solver::integrator::{
     simulate, AdaptiveStep, DriverOptions, GeneralizedAlpha, GeneralizedAlphaForm, Integrator, Newmark, NewtonOptions,
     NewtonStrategy,
 };
-use solver::linear::{iteration_matrix, IterationCoefficients, SparseLu};
+use solver::iteration_solver::{FactorizationMethod, IterationSolver};
+use solver::linear::{iteration_matrix, FactorizationKind, IterationCoefficients};
 use solver::statics::{LineSearch, StaticOptions, StaticSolver};
 use solver::{Evaluation, Pattern, SolverError};
 use std::cell::RefCell;
@@ -427,7 +428,10 @@ fn set_condition(
         coefficients.map(|c| Coefficients { mass: c.mass, damping: c.damping, stiffness: c.stiffness });
 }
 
-/// κ₁ estimate of `S = c_M M + c_C C + c_K K` at the state (q, v, t).
+/// κ₁ estimate of `S = c_M M + c_C C + c_K K` at the state (q, v, t), factorized as the
+/// integrator factorizes it: Cholesky of the symmetric part, LU where that is not positive
+/// definite — not a separate COLAMD LU of the whole `S`, which on large sheets cost more time
+/// and memory before the first step than the steps themselves (docs/performance.md).
 fn condition_estimate(system: &System, q: &[f64], v: &[f64], t: f64, c: IterationCoefficients) -> Result<f64> {
     let n = system.dof_free();
     let nnz = system.row_idx().len();
@@ -440,7 +444,7 @@ fn condition_estimate(system: &System, q: &[f64], v: &[f64], t: f64, c: Iteratio
     let mut s = vec![0.0; nnz];
     let pattern = Pattern { col_ptr: system.col_ptr(), row_idx: system.row_idx() };
     let estimate = iteration_matrix(c, system.mass(), &ev.damping, &ev.stiffness, &mut s)
-        .and_then(|_| SparseLu::new(n, pattern))
-        .and_then(|mut lu| lu.factorize(&s).and_then(|_| lu.condition_estimate()));
+        .and_then(|_| IterationSolver::new(n, pattern, FactorizationMethod::Cholesky, FactorizationKind::Auto))
+        .and_then(|mut solver| solver.factorize(&s).and_then(|_| solver.condition_estimate()));
     estimate.map_err(RunError::Solver)
 }
