@@ -3,7 +3,7 @@
 //! scenes run by an older commit built into `target/baseline/` in the same run, so every
 //! speed-up is a ratio measured side by side on one machine. Also the agreement of the two
 //! histories (largest difference over the range of the baseline's history). Writes
-//! `docs/speed.md`.
+//! `docs/speed.md`. `XTASK_SPEED_BIN=PATH` times that binary instead of building the working tree.
 
 use crate::data;
 use crate::runner::{self, Run, Runner};
@@ -108,7 +108,12 @@ fn history(run: &Run, scene: &toml::Table, probe: &str) -> Result<(Vec<f64>, Vec
 /// Runs the study; `Ok(false)` never happens (there are no pass/fail criteria: the numbers are
 /// the report).
 pub fn main(opts: Options) -> Result<bool, String> {
-    let bin = runner::build_cli()?;
+    // `XTASK_SPEED_BIN` times a copy of the working tree's binary instead of building it (so
+    // that a build running beside the study cannot swap the binary between two cases).
+    let bin = match std::env::var_os("XTASK_SPEED_BIN") {
+        Some(path) => PathBuf::from(path),
+        None => runner::build_cli()?,
+    };
     let work = runner::target_dir().join("xtask-speed");
     let mut current = Runner::new(bin, work.join("current"))?;
     let mut baseline = match &opts.baseline {

@@ -291,7 +291,7 @@ struct ScalePoint {
 
 fn scaling(runner: &mut Runner, quick: bool) -> Result<Vec<ScalePoint>, String> {
     let (base, _) = runner::base_scene("miura-2x2.toml")?;
-    let cells: Vec<i64> = if quick { vec![2, 4] } else { vec![2, 4, 8, 16] };
+    let cells: Vec<i64> = if quick { vec![2, 4] } else { vec![2, 4, 8, 16, 32] };
     let steps = 4;
     let dt = 0.1e-3;
     let mut out = Vec::new();
@@ -299,6 +299,9 @@ fn scaling(runner: &mut Runner, quick: bool) -> Result<Vec<ScalePoint>, String> 
         let mut s = base.clone();
         data::set_key(&mut s, "pattern.cells", Value::Array(vec![Value::Integer(n), Value::Integer(n)]));
         data::set_key(&mut s, "pattern.elements_per_facet", Value::Array(vec![Value::Integer(1), Value::Integer(1)]));
+        // Issue 11's size targets are stated for full Newton: a tangent and a factorization at
+        // every iteration, the cost that grows fastest with size.
+        data::set_key(&mut s, "integrator.newton", Value::String("full".into()));
         let kind = data::get(&s, "integrator.kind").and_then(|v| v.as_str()).unwrap_or("generalized-alpha").to_string();
         if kind == "static" {
             data::set_key(&mut s, "integrator.load_steps", Value::Integer(steps));
@@ -468,7 +471,7 @@ pub fn main(opts: Options) -> Result<bool, String> {
     }
 
     if !scale.is_empty() {
-        md.h3("Cost against size: Miura-ori n×n cells (1 element per facet, 4 steps)");
+        md.h3("Cost against size: Miura-ori n×n cells (1 element per facet, 4 steps, full Newton)");
         let dofs: Vec<f64> = scale.iter().map(|s| s.dof as f64).collect();
         let t_fit = numerics::loglog_fit(&dofs, &scale.iter().map(|s| s.per_step).collect::<Vec<_>>());
         let m_fit = numerics::loglog_fit(&dofs, &scale.iter().filter_map(|s| s.rss_mb).collect::<Vec<_>>())
