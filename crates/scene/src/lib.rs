@@ -57,7 +57,7 @@ pub use error::{Result, SceneError};
 pub use fold_template::fold_template;
 pub use overrides::{apply_overrides, parse_with_overrides, Overridden};
 pub use spec::{
-    parse, parse_in, ConnectorSpec, CreasesSpec, Effects, FoldPattern, FoldReference, IntegratorKind,
+    parse, parse_in, ConnectorSpec, CreasesSpec, Effects, FoldPattern, FoldReference, FoldTo, IntegratorKind,
     IntegratorSettings, LoadKind, LoadSpec, MassSpec, MiuraState, NewtonKind, NodeSelection, NodeSet, OutputSettings,
     PatternSpec, ProbeKind, ProbeSpec, Scene, SheetSpec, SupportSpec, MAX_COUNT, MAX_ELEMENTS, MAX_TABLE_POINTS,
 };

@@ -97,6 +97,27 @@ pub(crate) struct RawActuator {
     pub frequency: V,
     pub phase: V,
     pub offset: V,
+    pub fraction: V,
+}
+
+impl RawActuator {
+    /// Every key with its value, for the kind checks.
+    pub fn keys(&self) -> [(&'static str, &V); 12] {
+        [
+            ("kind", &self.kind),
+            ("fraction", &self.fraction),
+            ("moment", &self.moment),
+            ("start_time", &self.start_time),
+            ("end_time", &self.end_time),
+            ("start_moment", &self.start_moment),
+            ("end_moment", &self.end_moment),
+            ("points", &self.points),
+            ("amplitude", &self.amplitude),
+            ("frequency", &self.frequency),
+            ("phase", &self.phase),
+            ("offset", &self.offset),
+        ]
+    }
 }
 
 #[derive(Deserialize, Debug)]

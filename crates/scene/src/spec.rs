@@ -12,7 +12,9 @@ use toml::{Spanned, Value};
 use tsda::Actuation;
 
 pub(crate) mod fold_pattern;
+pub(crate) mod fold_to;
 pub use fold_pattern::{FoldPattern, FoldReference};
+pub use fold_to::FoldTo;
 
 /// Largest number of plate elements a scene may ask for. Checked from the counts in the scene
 /// text, before any geometry is generated: a plate needs ≈ 17 kB (4×4 Gauss points, element
@@ -213,6 +215,9 @@ pub struct CreasesSpec {
     pub damping: Option<CreaseCoefficient>,
     /// Actuator moment per crease node (N·m) (positive decreases the fold angle).
     pub actuator: Option<Actuation>,
+    /// The `fold-to` actuator (FOLD patterns): each crease driven to a share of its file angle.
+    /// Exclusive with `actuator`.
+    pub fold_to: Option<FoldTo>,
     /// How per-length coefficients are shared among a segment's nodes.
     pub distribution: Distribution,
 }
@@ -698,19 +703,7 @@ impl<'a> Cx<'a> {
             self.req(&k("kind"), &r.kind, line, "constant | ramp | table | sine")?,
             &["constant", "ramp", "table", "sine"],
         )?;
-        let keys: [(&str, &V); 11] = [
-            ("kind", &r.kind),
-            ("moment", &r.moment),
-            ("start_time", &r.start_time),
-            ("end_time", &r.end_time),
-            ("start_moment", &r.start_moment),
-            ("end_moment", &r.end_moment),
-            ("points", &r.points),
-            ("amplitude", &r.amplitude),
-            ("frequency", &r.frequency),
-            ("phase", &r.phase),
-            ("offset", &r.offset),
-        ];
+        let keys = r.keys();
         let opt = |name: &str, v: &V, dim: Dimension| -> Result<f64> {
             v.as_ref().map_or(Ok(0.0), |s| self.num(&k(name), s, dim))
         };
@@ -1065,7 +1058,7 @@ fn coefficient(
     }
 }
 
-fn creases(cx: &Cx, raw: &Spanned<RawCreases>) -> Result<CreasesSpec> {
+fn creases(cx: &Cx, raw: &Spanned<RawCreases>, pattern: &PatternSpec) -> Result<CreasesSpec> {
     let line = cx.line(raw);
     let r = raw.get_ref();
     let distribution = match &r.distribution {
@@ -1089,11 +1082,16 @@ fn creases(cx: &Cx, raw: &Spanned<RawCreases>) -> Result<CreasesSpec> {
         ("damping_per_node", &r.damping_per_node, Dimension::TORSIONAL_DAMPING),
         distribution,
     )?;
-    let actuator = match &r.actuator {
-        None => None,
-        Some(a) => Some(cx.actuator("creases.actuator", a, Dimension::MOMENT)?),
+    let fold_to_kind =
+        |a: &Spanned<RawActuator>| a.get_ref().kind.as_ref().is_some_and(|k| k.get_ref().as_str() == Some("fold-to"));
+    let (actuator, fold_to) = match &r.actuator {
+        None => (None, None),
+        Some(a) if fold_to_kind(a) => {
+            (None, Some(fold_to::read(cx, "creases.actuator", a, pattern, stiffness.is_some())?))
+        }
+        Some(a) => (Some(cx.actuator("creases.actuator", a, Dimension::MOMENT)?), None),
     };
-    Ok(CreasesSpec { stiffness, damping, actuator, distribution })
+    Ok(CreasesSpec { stiffness, damping, actuator, fold_to, distribution })
 }
 
 fn integrator(cx: &Cx, raw: &Spanned<RawIntegrator>) -> Result<IntegratorSettings> {
@@ -1292,7 +1290,7 @@ pub fn parse_in(src: &str, base: &Path) -> Result<Scene> {
     };
     let sheet = sheet(&cx, raw.sheet.as_ref().ok_or_else(|| missing_table("sheet"))?)?;
     let pattern = pattern(&cx, raw.pattern.as_ref().ok_or_else(|| missing_table("pattern"))?)?;
-    let creases = raw.creases.as_ref().map(|c| creases(&cx, c)).transpose()?;
+    let creases = raw.creases.as_ref().map(|c| creases(&cx, c, &pattern)).transpose()?;
 
     let mut supports = Vec::new();
     for (i, s) in raw.supports.iter().enumerate() {
@@ -1427,7 +1425,13 @@ pub fn parse_in(src: &str, base: &Path) -> Result<Scene> {
             "damping_per_node",
             creases.as_ref().map(|c| c.damping.is_some()),
         ),
-        (effects.crease_actuation, 4, "crease_actuation", "actuator", creases.as_ref().map(|c| c.actuator.is_some())),
+        (
+            effects.crease_actuation,
+            4,
+            "crease_actuation",
+            "actuator",
+            creases.as_ref().map(|c| c.actuator.is_some() || c.fold_to.is_some()),
+        ),
     ];
     for (on, idx, effect, key, given) in crease_need {
         if on && given != Some(true) {

@@ -13,8 +13,6 @@
 use ancf_assembly::Assembled;
 use origami_patterns::{miura_ori, simple_fold, MiuraParameters, Pattern, SimpleFoldState};
 use origami_scene::{build, parse, parse_in, BuiltScene};
-use solver::integrator::{simulate, DriverOptions, GeneralizedAlpha, GeneralizedAlphaForm, Integrator, NewtonOptions};
-use std::ops::ControlFlow;
 
 mod common;
 
@@ -44,25 +42,7 @@ struct History {
 fn run(built: BuiltScene, steps: usize) -> History {
     let h = built.settings.integrator.time_step;
     let mut sys = Assembled::new(built.system);
-    let q0 = sys.system.reference_free();
-    let v0 = vec![0.0; q0.len()];
-    let newton = NewtonOptions::default();
-    let mut integrator = GeneralizedAlpha::new(&sys, 0.8, GeneralizedAlphaForm::ArnoldBruls, newton).unwrap();
-    integrator.initialize(&mut sys, 0.0, &q0, &v0).unwrap();
-    let mut states = vec![(0.0, q0, v0)];
-    let options = DriverOptions::new(steps as f64 * h, h);
-    let stats = simulate(
-        &mut integrator,
-        &mut sys,
-        &options,
-        |r| {
-            states.push((r.t, r.q.to_vec(), r.v.to_vec()));
-            ControlFlow::Continue(())
-        },
-        |_| {},
-    )
-    .unwrap();
-    assert_eq!((stats.accepted_steps, stats.rejected_steps), (steps, 0));
+    let states = common::integrate(&mut sys, h, steps);
     let system = &sys.system;
     let mut ws = system.workspace();
     let mut out = History { times: Vec::new(), positions: Vec::new(), angles: Vec::new() };

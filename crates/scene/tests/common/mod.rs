@@ -1,8 +1,34 @@
 //! Helpers shared by the scene test files.
 #![allow(dead_code)] // each test file uses a part of these
 
+use ancf_assembly::Assembled;
 use origami_scene::{build, parse_in, SceneError};
+use solver::integrator::{simulate, DriverOptions, GeneralizedAlpha, GeneralizedAlphaForm, Integrator, NewtonOptions};
+use std::ops::ControlFlow;
 use std::path::Path;
+
+/// A state of a run: time, positions and velocities of the free DOF.
+pub type State = (f64, Vec<f64>, Vec<f64>);
+
+/// `steps` generalized-α steps (ρ∞ = 0.8, the solver's default Newton) of `h` from rest at the
+/// reference: every state, the initial one first. The run must take exactly those steps, none
+/// rejected.
+pub fn integrate(sys: &mut Assembled, h: f64, steps: usize) -> Vec<State> {
+    let q0 = sys.system.reference_free();
+    let v0 = vec![0.0; q0.len()];
+    let newton = NewtonOptions::default();
+    let mut integrator = GeneralizedAlpha::new(sys, 0.8, GeneralizedAlphaForm::ArnoldBruls, newton).unwrap();
+    integrator.initialize(sys, 0.0, &q0, &v0).unwrap();
+    let mut states = vec![(0.0, q0, v0)];
+    let record = |r: &solver::integrator::StepReport<'_>| {
+        states.push((r.t, r.q.to_vec(), r.v.to_vec()));
+        ControlFlow::Continue(())
+    };
+    let stats = simulate(&mut integrator, sys, &DriverOptions::new(steps as f64 * h, h), record, |_| {}).unwrap();
+    let times: Vec<f64> = states.iter().map(|s| s.0).collect();
+    assert_eq!((stats.accepted_steps, stats.rejected_steps), (steps, 0), "times {times:?}");
+    states
+}
 
 /// The seed's PET sheet as a `[sheet]` table (with a blank line after it).
 pub const PET_SHEET: &str = r#"[sheet]
