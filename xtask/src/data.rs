@@ -10,18 +10,21 @@ pub struct Table {
 }
 
 impl Table {
-    /// Parse CSV text (numbers only after the header; empty cells and `NaN` read as NaN).
+    /// Parse CSV text (numbers only after the header; empty cells and `NaN` read as NaN; quoted
+    /// header fields, e.g. a probe name with a comma, as the CLI writes them).
     pub fn parse(text: &str) -> Result<Table, String> {
-        let mut lines = text.lines().filter(|l| !l.trim().is_empty());
-        let header: Vec<String> = lines.next().ok_or("empty CSV")?.split(',').map(|s| s.trim().to_string()).collect();
+        let mut reader = csv::ReaderBuilder::new().trim(csv::Trim::All).flexible(true).from_reader(text.as_bytes());
+        let header: Vec<String> = reader.headers().map_err(|e| e.to_string())?.iter().map(str::to_string).collect();
+        if header.is_empty() || header.iter().all(String::is_empty) {
+            return Err("empty CSV".into());
+        }
         let mut columns = vec![Vec::new(); header.len()];
-        for (i, line) in lines.enumerate() {
-            let cells: Vec<&str> = line.split(',').collect();
-            if cells.len() != header.len() {
-                return Err(format!("row {} has {} cells, header has {}", i + 1, cells.len(), header.len()));
+        for (i, record) in reader.records().enumerate() {
+            let record = record.map_err(|e| format!("row {}: {e}", i + 1))?;
+            if record.len() != header.len() {
+                return Err(format!("row {} has {} cells, header has {}", i + 1, record.len(), header.len()));
             }
-            for (c, cell) in cells.iter().enumerate() {
-                let cell = cell.trim();
+            for (c, cell) in record.iter().enumerate() {
                 let v = if cell.is_empty() {
                     f64::NAN
                 } else {
@@ -42,61 +45,28 @@ impl Table {
         self.header.iter().position(|h| h == name).map(|i| self.columns[i].as_slice())
     }
 
-    /// CSV text with shortest round-trip number formatting.
+    /// CSV text with shortest round-trip number formatting (header fields quoted where needed).
     pub fn to_csv(&self) -> String {
-        let mut s = self.header.join(",");
-        s.push('\n');
         let rows = self.columns.iter().map(|c| c.len()).max().unwrap_or(0);
-        for r in 0..rows {
-            let row: Vec<String> =
-                self.columns.iter().map(|c| c.get(r).map_or(String::new(), |v| format!("{v}"))).collect();
-            s.push_str(&row.join(","));
-            s.push('\n');
-        }
-        s
+        let records = (0..rows)
+            .map(|r| self.columns.iter().map(|c| c.get(r).map_or(String::new(), |v| format!("{v}"))).collect());
+        csv_text(&self.header, records)
     }
 }
 
-/// The parts of `summary.json` the studies use.
-#[derive(Clone, Debug, Default)]
-pub struct Summary {
-    pub status: String,
-    pub failure: Option<String>,
-    pub dof_free: usize,
-    pub plate_elements: usize,
-    pub accepted_steps: usize,
-    pub rejected_steps: usize,
-    pub newton_iterations: usize,
-    pub factorizations: usize,
-    pub final_time: f64,
-    pub wall_total: f64,
-    pub wall_assembly: f64,
-    pub wall_factorization: f64,
-    pub wall_solve: f64,
+/// CSV text of a header and rows of fields (quoted where CSV needs it).
+pub fn csv_text(header: &[String], rows: impl IntoIterator<Item = Vec<String>>) -> String {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    // Writing into memory cannot fail.
+    let _ = w.write_record(header);
+    for row in rows {
+        let _ = w.write_record(&row);
+    }
+    String::from_utf8(w.into_inner().unwrap_or_default()).unwrap_or_default()
 }
 
-impl Summary {
-    pub fn parse(text: &str) -> Result<Summary, String> {
-        let v: serde_json::Value = serde_json::from_str(text).map_err(|e| format!("summary.json: {e}"))?;
-        let f = |p: &str| v.pointer(p).and_then(|x| x.as_f64()).unwrap_or(f64::NAN);
-        let u = |p: &str| v.pointer(p).and_then(|x| x.as_u64()).unwrap_or(0) as usize;
-        Ok(Summary {
-            status: v.pointer("/status").and_then(|x| x.as_str()).unwrap_or("unknown").to_string(),
-            failure: v.pointer("/failure").and_then(|x| x.as_str()).map(str::to_string),
-            dof_free: u("/dof_free"),
-            plate_elements: u("/plate_elements"),
-            accepted_steps: u("/accepted_steps"),
-            rejected_steps: u("/rejected_steps"),
-            newton_iterations: u("/newton_iterations"),
-            factorizations: u("/factorizations"),
-            final_time: f("/final_time"),
-            wall_total: f("/wall_time_s/total"),
-            wall_assembly: f("/wall_time_s/assembly"),
-            wall_factorization: f("/wall_time_s/factorization"),
-            wall_solve: f("/wall_time_s/solve"),
-        })
-    }
-}
+/// The summary.json of a run: the CLI's own serde type.
+pub use origami_run::RunSummary as Summary;
 
 /// Points (current positions) and quad cells of one VTU frame written by the CLI.
 #[derive(Clone, Debug, Default)]
@@ -188,25 +158,13 @@ pub fn remove_key(table: &mut toml::Table, dotted: &str) {
     t.remove(last);
 }
 
-/// Read a quantity from a scene value: a number, or a string "number [units]" converted to SI for
-/// the few units the studies need (s, ms, us, m, mm).
+/// Read a quantity from a scene value: a number, or a string "number [units]" converted to SI by
+/// the scene crate's units parser (the one the CLI reads scenes with).
 pub fn quantity(v: &toml::Value) -> Option<f64> {
     match v {
         toml::Value::Float(f) => Some(*f),
         toml::Value::Integer(i) => Some(*i as f64),
-        toml::Value::String(s) => {
-            let mut it = s.split_whitespace();
-            let x: f64 = it.next()?.parse().ok()?;
-            let unit = it.next().unwrap_or("");
-            let scale = match unit {
-                "" | "s" | "m" | "m/s^2" => 1.0,
-                "ms" | "mm" | "mm/s^2" => 1e-3,
-                "us" | "µs" | "um" => 1e-6,
-                "cm" => 1e-2,
-                _ => return None,
-            };
-            Some(x * scale)
-        }
+        toml::Value::String(s) => origami_scene::units::parse_quantity(s).ok().map(|q| q.value),
         _ => None,
     }
 }
@@ -296,16 +254,16 @@ mod tests {
     }
 
     #[test]
-    fn summary_fields() {
-        let s = Summary::parse(
-            r#"{"status":"completed","failure":null,"dof_free":375,"accepted_steps":10,"newton_iterations":31,
-            "factorizations":31,"final_time":0.01,"wall_time_s":{"assembly":0.5,"factorization":0.2,"solve":0.01,
-            "output":0.1,"total":1.25}}"#,
-        )
-        .unwrap();
-        assert_eq!((s.dof_free, s.accepted_steps, s.newton_iterations), (375, 10, 31));
-        assert_eq!(s.wall_total, 1.25);
-        assert!(s.failure.is_none());
+    fn quoted_header_fields_and_units() {
+        let t = Table::parse("time,\"a,b.x\"\n0,1\n0.5,\n").unwrap();
+        assert_eq!(t.header, ["time", "a,b.x"]);
+        assert_eq!(t.column("a,b.x").unwrap()[0], 1.0);
+        assert!(t.column("a,b.x").unwrap()[1].is_nan());
+        assert_eq!(Table::parse(&t.to_csv()).unwrap().header, t.header);
+        let q = |s: &str| quantity(&toml::Value::String(s.into()));
+        assert_eq!((q("2 ms"), q("5 mm"), q("3")), (Some(2e-3), Some(5e-3), Some(3.0)));
+        assert_eq!(q("1 GPa"), Some(1e9), "every unit of the scene format");
+        assert_eq!(q("1 furlong"), None);
     }
 
     #[test]

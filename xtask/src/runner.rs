@@ -66,8 +66,8 @@ impl Run {
     }
     /// Wall time of the CLI's own run (its summary), else the measured one.
     pub fn wall_time(&self) -> f64 {
-        if self.summary.wall_total.is_finite() {
-            self.summary.wall_total
+        if self.summary.wall_time_s.total.is_finite() {
+            self.summary.wall_time_s.total
         } else {
             self.wall
         }
@@ -136,8 +136,8 @@ impl Runner {
         };
         let summary = std::fs::read_to_string(out.join("summary.json"))
             .map_err(|e| format!("{label}: no summary.json ({e}); stderr:\n{stderr}"))
-            .and_then(|t| Summary::parse(&t))?;
-        if !output.status.success() || summary.status != "completed" {
+            .and_then(|t| Summary::from_json(&t).map_err(|e| format!("{label}: {e}")))?;
+        if !output.status.success() || summary.status != origami_run::RunStatus::Completed {
             eprintln!("FAILED ({wall:.1} s)");
             return Err(format!(
                 "{label}: the run failed ({}): {}",

@@ -5,6 +5,7 @@
 use crate::data::{self, Table};
 use crate::report::Md;
 use crate::runner;
+use origami_run::{Rejection, RunStatus, RunSummary};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::Instant;
@@ -15,7 +16,8 @@ struct Out {
     code: Option<i32>,
     stderr: String,
     wall: f64,
-    summary: serde_json::Value,
+    /// summary.json (`None`: the run wrote none, or it did not read back).
+    summary: Option<RunSummary>,
 }
 
 impl Out {
@@ -27,15 +29,23 @@ impl Out {
         t.column(name).map(<[f64]>::to_vec).ok_or_else(|| format!("{}: no column {name}", self.dir.display()))
     }
     fn completed(&self) -> bool {
-        self.code == Some(0) && self.summary["status"] == "completed"
+        self.code == Some(0) && self.summary.as_ref().is_some_and(|s| s.status == RunStatus::Completed)
     }
     fn status(&self) -> String {
-        format!(
-            "{} ({} steps, {} rejected)",
-            self.summary["status"].as_str().unwrap_or("no summary"),
-            self.summary["accepted_steps"],
-            self.summary["rejected_steps"]
-        )
+        match &self.summary {
+            Some(s) => format!("{} ({} steps, {} rejected)", s.status, s.accepted_steps, s.rejected_steps),
+            None => "no summary".to_string(),
+        }
+    }
+    fn failure(&self) -> Option<&str> {
+        self.summary.as_ref().and_then(|s| s.failure.as_deref())
+    }
+    /// The largest energy growth relative to the energy scale (NaN without a summary).
+    fn max_growth(&self) -> f64 {
+        self.summary.as_ref().map_or(f64::NAN, |s| s.energy_balance.max_growth)
+    }
+    fn rejections(&self) -> &[Rejection] {
+        self.summary.as_ref().map_or(&[][..], |s| s.rejections.as_slice())
     }
 }
 
@@ -66,10 +76,7 @@ impl Ctx {
             .output()
             .map_err(|e| format!("cannot run {}: {e}", self.bin.display()))?;
         let wall = start.elapsed().as_secs_f64();
-        let summary = std::fs::read_to_string(out.join("summary.json"))
-            .ok()
-            .and_then(|t| serde_json::from_str(&t).ok())
-            .unwrap_or(serde_json::Value::Null);
+        let summary = RunSummary::read(&out.join("summary.json")).ok();
         let r = Out {
             dir: out,
             code: o.status.code(),
@@ -161,17 +168,14 @@ fn drift_report(o: &Out) -> String {
     let why = if o.completed() {
         String::new()
     } else {
-        let f = o.summary["failure"].as_str().unwrap_or("");
+        let f = o.failure().unwrap_or("");
         format!(" — {}", f.split(": no convergence").next().unwrap_or(f))
     };
     format!("{}{why}; {drift}", o.status())
 }
 
 fn not_completed(rows: &mut Vec<Row>, case: &str, o: &Out) {
-    let why = o.summary["failure"]
-        .as_str()
-        .map(str::to_string)
-        .unwrap_or_else(|| o.stderr.lines().next().unwrap_or("").to_string());
+    let why = o.failure().map(str::to_string).unwrap_or_else(|| o.stderr.lines().next().unwrap_or("").to_string());
     let drift = energy(o)
         .ok()
         .filter(|e| e.balance.len() > 1 && e.scale > 0.0)
@@ -256,7 +260,7 @@ fn through_flat(ctx: &mut Ctx, rows: &mut Vec<Row>) -> Result<(), String> {
     } else {
         let th = o.col("probes.csv", "crease.fold_angle")?;
         let (_, back, _) = through_flat_and_back(&th);
-        let g = o.summary["energy_balance"]["max_growth"].as_f64().unwrap_or(f64::NAN);
+        let g = o.max_growth();
         let e = energy(&o)?;
         let fall = (e.mechanical[0] - e.mechanical.last().copied().unwrap_or(f64::NAN)) / e.scale;
         row(
@@ -276,11 +280,7 @@ fn through_flat(ctx: &mut Ctx, rows: &mut Vec<Row>) -> Result<(), String> {
     data::remove_key(&mut ga, "integrator.energy_conserving");
     data::set_key(&mut ga, "integrator.kind", "generalized-alpha".into());
     let o = ctx.run("through-flat-0.127mm-galpha", &ga)?;
-    let detail = format!(
-        "{}; energy growth {:.1e} × scale",
-        drift_report(&o),
-        o.summary["energy_balance"]["max_growth"].as_f64().unwrap_or(f64::NAN)
-    );
+    let detail = format!("{}; energy growth {:.1e} × scale", drift_report(&o), o.max_growth());
     contrast(rows, case, "generalized-α ρ∞ = 0.8, same step", detail, o.wall);
     // Plain trapezoidal on the thin sheet; halvings capped at 3 to bound the cost of the blow-up.
     let mut thin_plain = thin.clone();
@@ -367,8 +367,8 @@ fn thin_stiff(ctx: &mut Ctx, rows: &mut Vec<Row>) -> Result<(), String> {
                 clean = false;
                 continue;
             }
-            let c = o.summary["condition_estimate"].as_f64().unwrap_or(f64::NAN);
-            let rejected = o.summary["rejected_steps"].as_u64().unwrap_or(u64::MAX);
+            let c = o.summary.as_ref().and_then(|s| s.condition_estimate).unwrap_or(f64::NAN);
+            let rejected = o.summary.as_ref().map_or(usize::MAX, |s| s.rejected_steps);
             clean &= rejected == 0;
             info.push(format!("{n}×{n}: {}, cond {c:.2e}", o.status()));
             if n == 8 {
@@ -419,10 +419,8 @@ fn thin_stiff(ctx: &mut Ctx, rows: &mut Vec<Row>) -> Result<(), String> {
     data::set_key(&mut s, "pattern.elements_per_facet", toml::Value::Array(vec![2.into(), 2.into()]));
     data::set_key(&mut s, "integrator.max_backtracks", toml::Value::Integer(0));
     let o = ctx.run("thin-1e-4-2x2-no-backtracking", &s)?;
-    let first = o.summary["rejections"]
-        .get(0)
-        .map(|r| format!("; first at t = {:.4} s: {}", r["time"].as_f64().unwrap_or(f64::NAN), r["reason"]))
-        .unwrap_or_default();
+    let first =
+        o.rejections().first().map(|r| format!("; first at t = {:.4} s: {:?}", r.time, r.reason)).unwrap_or_default();
     contrast(rows, case, "t/w = 1e-4, 2×2, residual backtracking off", format!("{}{first}", o.status()), o.wall);
     Ok(())
 }
@@ -561,7 +559,7 @@ fn snap(ctx: &mut Ctx, rows: &mut Vec<Row>) -> Result<(), String> {
     }
     let th = o.col("probes.csv", "crease.fold_angle")?;
     let last = *th.last().unwrap_or(&f64::NAN);
-    let rej = o.summary["rejected_steps"].is_u64();
+    let rej = o.summary.is_some();
     row(
         rows,
         case,
@@ -597,17 +595,16 @@ fn bistable_snap(ctx: &mut Ctx, rows: &mut Vec<Row>) -> Result<(), String> {
         let min = th.iter().cloned().fold(f64::INFINITY, f64::min);
         Ok((*th.last().unwrap_or(&f64::NAN), *x.last().unwrap_or(&f64::NAN), min))
     };
-    let growth = |o: &Out| o.summary["energy_balance"]["max_growth"].as_f64().unwrap_or(f64::NAN);
+    let growth = |o: &Out| o.max_growth();
     let o = ctx.run("bistable-snap-20N", &base)?;
     if o.completed() {
         let (th, x, _) = finals(&o)?;
-        let rej = o.summary["rejected_steps"].as_u64();
-        let log = o.summary["rejections"].as_array().map_or(&[][..], Vec::as_slice);
-        // Every rejection is listed (up to the CLI's cap of 100) with its time and reason.
-        let listed = rej.is_some_and(|n| log.len() as u64 == n.min(100))
-            && log.iter().all(|r| r["time"].is_number() && r["reason"].is_string());
-        let mut times: Vec<String> =
-            log.iter().filter_map(|r| r["time"].as_f64()).map(|t| format!("{:.1}", t * 1e3)).collect();
+        let rej = o.summary.as_ref().map(|s| s.rejected_steps);
+        let log = o.rejections();
+        // Every rejection is listed (up to the CLI's cap) with its time and reason.
+        let listed = rej.is_some_and(|n| log.len() == n.min(origami_run::REJECTION_LOG_LIMIT))
+            && log.iter().all(|r| r.time.is_finite() && !r.reason.is_empty());
+        let mut times: Vec<String> = log.iter().map(|r| format!("{:.1}", r.time * 1e3)).collect();
         times.dedup();
         let g = growth(&o);
         row(
@@ -657,7 +654,7 @@ fn bistable_snap(ctx: &mut Ctx, rows: &mut Vec<Row>) -> Result<(), String> {
         let o = ctx.run(&format!("bistable-snap-10N-galpha-{rho}"), &ga)?;
         let detail = if o.completed() {
             let (_, _, min) = finals(&o)?;
-            let warned = o.summary["energy_balance"]["warning"].is_string();
+            let warned = o.summary.as_ref().is_some_and(|s| s.energy_balance.warning.is_some());
             format!(
                 "{}; min θ {:.2}° ({}); energy growth {:.2e} × scale, summary warning: {warned}",
                 o.status(),
@@ -683,7 +680,7 @@ fn divergence(ctx: &mut Ctx, rows: &mut Vec<Row>) -> Result<(), String> {
         && msg.contains("node")
         && msg.contains("element");
     let p = Table::read(&o.dir.join("probes.csv"));
-    let accepted = o.summary["accepted_steps"].as_u64().unwrap_or(u64::MAX) as usize;
+    let accepted = o.summary.as_ref().map_or(usize::MAX, |s| s.accepted_steps);
     let intact = p
         .as_ref()
         .is_ok_and(|t| t.columns[0].len() == accepted + 1 && t.columns.iter().flatten().all(|v| v.is_finite()));

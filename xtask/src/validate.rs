@@ -431,15 +431,16 @@ fn quick_scene(base: &toml::Table, case: &Case, m: [i64; 2]) -> toml::Table {
 }
 
 fn read_tolerances() -> Vec<(String, String, f64)> {
-    // case,column,observed_max_pct,tolerance_max_pct (first two are text: parse by hand; a missing
-    // file gives no tolerances, so every comparison reports NaN and fails)
-    let text = std::fs::read_to_string(reference_dir().join("quick-tolerances.csv")).unwrap_or_default();
-    text.lines()
-        .skip(1)
-        .filter_map(|l| {
-            let c: Vec<&str> = l.split(',').collect();
-            (c.len() >= 4).then(|| (c[0].to_string(), c[1].to_string(), c[3].trim().parse().unwrap_or(f64::NAN)))
-        })
+    // case,column,observed_max_pct,tolerance_max_pct (a missing file gives no tolerances, so every
+    // comparison reports NaN and fails)
+    let Ok(mut reader) = csv::Reader::from_path(reference_dir().join("quick-tolerances.csv")) else {
+        return Vec::new();
+    };
+    reader
+        .records()
+        .filter_map(|r| r.ok())
+        .filter(|r| r.len() >= 4)
+        .map(|r| (r[0].to_string(), r[1].to_string(), r[3].trim().parse().unwrap_or(f64::NAN)))
         .collect()
 }
 
@@ -447,7 +448,8 @@ fn quick(runner: &mut Runner, update: bool) -> Result<bool, String> {
     let refdir = reference_dir();
     std::fs::create_dir_all(&refdir).map_err(|e| e.to_string())?;
     let mut rows: Vec<QuickRow> = Vec::new();
-    let mut tolerances_out = vec!["case,column,observed_max_pct,tolerance_max_pct".to_string()];
+    // (case, column, observed_max_pct, tolerance_max_pct)
+    let mut tolerances_out: Vec<(String, String, f64, f64)> = Vec::new();
     let mut readme_rows = Vec::new();
 
     // Rigid pendulum against the stored RK4 reference.
@@ -514,7 +516,7 @@ fn quick(runner: &mut Runner, update: bool) -> Result<bool, String> {
                 let d = compare(&ct, &cy, &rt, &ry);
                 let tol = (1.25 * d.max_pct() + 0.1).max(0.2);
                 let tol = (tol * 10.0).ceil() / 10.0;
-                tolerances_out.push(format!("{},{},{},{}", case.key, col_name(m), d.max_pct(), tol));
+                tolerances_out.push((case.key.to_string(), col_name(m), d.max_pct(), tol));
             }
             std::fs::write(&path, table.to_csv()).map_err(|e| e.to_string())?;
             eprintln!("wrote {}", path.display());
@@ -541,10 +543,7 @@ fn quick(runner: &mut Runner, update: bool) -> Result<bool, String> {
                 tolerances_out
                     .iter()
                     .rev()
-                    .find_map(|l| {
-                        let c: Vec<&str> = l.split(',').collect();
-                        (c[0] == case.key && c[1] == col_name(m)).then(|| c[3].parse::<f64>().unwrap_or(f64::NAN))
-                    })
+                    .find_map(|(k, c, _, t)| (k == case.key && *c == col_name(m)).then_some(*t))
                     .unwrap_or(f64::NAN)
             } else {
                 tolerances.iter().find(|(k, c, _)| k == case.key && *c == col_name(m)).map_or(f64::NAN, |x| x.2)
@@ -572,7 +571,9 @@ fn quick(runner: &mut Runner, update: bool) -> Result<bool, String> {
         }
     }
     if update {
-        std::fs::write(refdir.join("quick-tolerances.csv"), tolerances_out.join("\n") + "\n")
+        let header = ["case", "column", "observed_max_pct", "tolerance_max_pct"].map(String::from);
+        let rows = tolerances_out.iter().map(|(k, c, o, t)| vec![k.clone(), c.clone(), format!("{o}"), format!("{t}")]);
+        std::fs::write(refdir.join("quick-tolerances.csv"), data::csv_text(&header, rows))
             .map_err(|e| e.to_string())?;
         let readme = format!(
             "# Stored references for `cargo xtask validate --quick`\n\n\

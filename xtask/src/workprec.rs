@@ -316,7 +316,8 @@ fn scaling(runner: &mut Runner, quick: bool) -> Result<Vec<ScalePoint>, String> 
         let run = runner.run(&format!("scale-miura-{n}x{n}"), &s)?;
         let sm = &run.summary;
         let steps = sm.accepted_steps.max(1);
-        let stepping = sm.wall_assembly + sm.wall_factorization.max(0.0) + sm.wall_solve.max(0.0);
+        let w = &sm.wall_time_s;
+        let stepping = w.assembly + w.factorization.unwrap_or(0.0).max(0.0) + w.solve.unwrap_or(0.0).max(0.0);
         out.push(ScalePoint {
             cells: n,
             dof: sm.dof_free,
