@@ -108,3 +108,49 @@ pub(crate) fn file_angles(fp: &FoldPattern, model: &Model) -> Vec<f64> {
         })
         .collect()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::file_angles;
+    use crate::{build, parse, PatternSpec};
+    use origami_patterns::fold_mesh::NodeOrigin;
+
+    /// Every crease node of the waterbomb base (one degree-8 vertex: M −180°, V +90°) gets the
+    /// angle of the FOLD edge its segment runs along — the crease nodes at the vertices too.
+    #[test]
+    fn crease_nodes_take_their_edge_angle() {
+        let file = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/reference/fold/waterbombBase.fold");
+        if std::fs::metadata(file).is_err() {
+            eprintln!("no reference file {file}: skipped");
+            return;
+        }
+        let sheet = "[sheet]\nyoungs_modulus = \"7 GPa\"\npoisson_ratio = 0.2\nthickness = \"0.1 mm\"\ndensity = \"1000 kg/m^3\"\n";
+        let text = format!(
+            "{sheet}[pattern]\nkind = \"fold\"\nfile = {file:?}\nunit = \"10 mm\"\nelement_size = \"2 mm\"\n\
+             [creases]\nstiffness_per_node = \"1 N*mm/rad\"\n[effects]\ncrease_springs = true\n[integrator]\nkind = \"static\"\n"
+        );
+        let scene = parse(&text).unwrap();
+        let PatternSpec::Fold(fp) = &scene.pattern else { unreachable!("a FOLD scene") };
+        let built = build(&scene).unwrap();
+        let model = built.system.model();
+        let angles = file_angles(fp, model);
+        let cns = model.crease_nodes();
+        let (mut at_vertices, mut inside) = (0, 0);
+        for (i, cn) in cns.iter().enumerate() {
+            let edge =
+                cns.iter().filter(|o| o.segment == cn.segment).find_map(|o| match fp.mesh.nodes[o.node].origin {
+                    NodeOrigin::Edge { edge, .. } => Some(edge),
+                    _ => None,
+                });
+            let want = fp.frame.edges()[edge.expect("a segment with inner nodes")].fold_angle.unwrap().to_radians();
+            assert_eq!(angles[i], want, "crease node {i} (node {})", cn.node);
+            match fp.mesh.nodes[cn.node].origin {
+                NodeOrigin::Vertex(_) => at_vertices += 1,
+                _ => inside += 1,
+            }
+        }
+        assert!(at_vertices >= 16 && inside > 0, "{at_vertices} at vertices, {inside} inside edges");
+        assert!(angles.iter().any(|a| (a + std::f64::consts::PI).abs() < 1e-12));
+        assert!(angles.iter().any(|a| (a - std::f64::consts::FRAC_PI_2).abs() < 1e-12));
+    }
+}
