@@ -38,7 +38,7 @@ impl Progress {
             ProgressBar::hidden()
         } else {
             let bar = ProgressBar::with_draw_target(Some(ticks), ProgressDrawTarget::stderr_with_hz(10));
-            let style = ProgressStyle::with_template("[{bar:30}] {percent:>3}% {msg} (ETA {eta})")
+            let style = ProgressStyle::with_template("[{bar:20}] {percent:>3}% ETA {eta:>3} {wide_msg}")
                 .map(|s| s.progress_chars("#>-"))
                 .unwrap_or_else(|_| ProgressStyle::default_bar());
             bar.set_style(style);
@@ -59,7 +59,7 @@ impl Observer for Progress {
             format!("load factor {:.4}, {} levels, {} Newton it. on the last", e.time, e.accepted, e.newton_iterations)
         } else {
             format!(
-                "t = {:.5} s, h = {:.2e} s, {} Newton it./step, {} steps ({} rejected)",
+                "t={:.5} s h={:.1e} s {} Newton it./step, {} steps ({} rejected)",
                 e.time, e.step_size, e.newton_iterations, e.accepted, e.rejected
             )
         });
