@@ -44,7 +44,7 @@ impl From<origami_run::RunError> for CliError {
     fn from(e: origami_run::RunError) -> Self {
         use origami_run::RunError;
         match e {
-            RunError::Scene { path, text, error } => CliError::Input(diagnostic::scene_report(&path, &text, &error)),
+            RunError::Scene(s) => CliError::Input(diagnostic::scene_report(&s.path, &s.text, &s.error, s.set.as_ref())),
             RunError::ReadScene { .. } => CliError::Input(e.to_string()),
             other => CliError::Run(other.to_string()),
         }

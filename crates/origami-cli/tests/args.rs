@@ -66,7 +66,10 @@ fn set_overrides_a_scene_key_validated_like_the_file() {
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     let msg = stderr(&o);
     assert!(msg.contains("`sheet.thickness`") && msg.contains("--set sheet.thickness=7 kg"), "{msg}");
-    assert!(msg.contains("thickness = \"0.127 mm\"") && msg.contains('^'), "the file's line with a caret: {msg}");
+    assert!(
+        msg.contains("  | --set sheet.thickness=7 kg\n  |                       ^^^^"),
+        "the --set with a caret: {msg}"
+    );
     assert!(!out.join("summary.json").exists());
     let o = run(&["sheet.thicknes=0.2 mm"]);
     assert_eq!(o.status.code(), Some(2));

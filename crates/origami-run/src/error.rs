@@ -15,16 +15,9 @@ pub enum RunError {
         /// Cause.
         source: std::io::Error,
     },
-    /// The scene is invalid (the text is kept so that a report can show the offending line).
-    #[error("invalid scene {}: {error}", path.display())]
-    Scene {
-        /// Scene file.
-        path: PathBuf,
-        /// The scene text the error's line refers to (after `--set` overrides).
-        text: String,
-        /// What is wrong.
-        error: origami_scene::SceneError,
-    },
+    /// The scene is invalid.
+    #[error("invalid scene {}: {}", .0.path.display(), .0.error)]
+    Scene(Box<InvalidScene>),
     /// A result file or folder could not be created or written.
     #[error("cannot write {}: {source}", path.display())]
     Io {
@@ -64,6 +57,19 @@ pub enum RunError {
     /// summary.json could not be encoded or decoded.
     #[error("summary.json: {0}")]
     Summary(#[from] serde_json::Error),
+}
+
+/// An invalid scene, with what a report needs to show the offending place.
+#[derive(Debug)]
+pub struct InvalidScene {
+    /// Scene file.
+    pub path: PathBuf,
+    /// The scene file's text (the error's line is a line of it).
+    pub text: String,
+    /// What is wrong.
+    pub error: origami_scene::SceneError,
+    /// The `--set` override (key, value) whose value is wrong, if it is one.
+    pub set: Option<(String, String)>,
 }
 
 impl RunError {

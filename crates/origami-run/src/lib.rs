@@ -41,7 +41,7 @@ mod summary;
 
 pub use adapter::Timed;
 pub use energy::{BalanceMonitor, EnergyBalance, PowerIntegrals, ENERGY_GROWTH_WARNING};
-pub use error::{Result, RunError};
+pub use error::{InvalidScene, Result, RunError};
 pub use pipeline::{integrator_for, run, Observer, RunOptions, StepEvent};
 pub use recorder::Recorder;
 pub use recording::{Recorded, Recording, ENERGY_HEADER};
@@ -58,10 +58,16 @@ pub fn load_scene(path: &Path, overrides: &[(String, String)]) -> Result<BuiltSc
     let src =
         std::fs::read_to_string(path).map_err(|source| RunError::ReadScene { path: path.to_path_buf(), source })?;
     let base = path.parent().unwrap_or(Path::new(""));
-    let scene_error = |text: &str, error| RunError::Scene { path: path.to_path_buf(), text: text.to_string(), error };
-    let scene = origami_scene::parse_with_overrides(&src, base, overrides).map_err(|e| scene_error(&src, e))?;
+    let scene_error = |error, set| {
+        RunError::Scene(Box::new(InvalidScene { path: path.to_path_buf(), text: src.clone(), error, set }))
+    };
+    let edited = origami_scene::apply_overrides(&src, overrides).map_err(|e| scene_error(e, None))?;
+    let scene = origami_scene::parse_in(&edited.text, base).map_err(|e| {
+        let set = edited.set_by(&e).cloned();
+        scene_error(edited.locate(e), set)
+    })?;
     let options = origami_scene::BuildOptions {
         static_load_factor: matches!(scene.integrator.kind, IntegratorKind::Static { .. }),
     };
-    origami_scene::build_with(&scene, options).map_err(|e| scene_error(&src, e))
+    origami_scene::build_with(&scene, options).map_err(|e| scene_error(e, None))
 }

@@ -222,6 +222,12 @@ impl Overridden {
         Ok(())
     }
 
+    /// The override (key, value) that wrote the line an error about the edited text is at.
+    pub fn set_by(&self, e: &SceneError) -> Option<&(String, String)> {
+        let i = e.line()?.checked_sub(1)?;
+        self.set_by.get(i).copied().flatten().and_then(|k| self.overrides.get(k))
+    }
+
     /// An error about the edited text, with lines of the file, and the `--set` named when an
     /// override wrote the line.
     pub fn locate(&self, e: SceneError) -> SceneError {
@@ -298,6 +304,9 @@ mod tests {
         let e = o.locate(e);
         assert_eq!(e.line(), Some(12), "the header's line in the file");
         assert!(e.to_string().contains("set by `--set integrator.load_steps=4`"), "{e}");
+        let at = |line| SceneError::Invalid { key: "k".into(), line, reason: "r".into() };
+        assert_eq!(o.set_by(&at(13)).map(|(k, _)| k.as_str()), Some("integrator.load_steps"));
+        assert_eq!(o.set_by(&at(14)), None);
         let later = o.locate(SceneError::Invalid { key: "k".into(), line: 14, reason: "r".into() });
         assert_eq!(later.line(), Some(13), "a line below the insertion is the file's own");
         let o = set("output.vtk", "false");
