@@ -3,8 +3,8 @@
 use crate::error::{Result, SceneError};
 use crate::spec::*;
 use ancf_assembly::{
-    CreaseCoefficient, CreaseConnector, Distribution, Model, QuadSheet, RevoluteConnector, SharingOptions, SlotRef,
-    System, VectorHistory,
+    CreaseCoefficient, Distribution, Model, QuadSheet, RevoluteConnector, SharingOptions, SlotRef, System,
+    VectorHistory,
 };
 use ancf_element::{GaussOrder, PlateSection, PlateSettings, PlateTerms, Vec3};
 use origami_patterns::{PatternMesh, SimpleFoldState};
@@ -12,6 +12,8 @@ use std::collections::BTreeMap;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Arc;
 use tsda::{Actuation, MomentLaw, MomentValue};
+
+mod creases;
 
 /// How often each scene-built force term has been evaluated (relaxed atomic counters; one
 /// increment per term per evaluation, negligible next to a plate). A term that is off has no
@@ -284,6 +286,11 @@ impl BuiltScene {
     }
 }
 
+/// The note for something given in the scene but not assembled because its effect is off.
+fn off(notes: &mut Vec<String>, what: String, effect: &str) {
+    notes.push(format!("{what} parsed but not assembled: effect `{effect}` is off"));
+}
+
 fn build_err(context: &str, e: impl std::fmt::Display) -> SceneError {
     SceneError::Build(format!("{context}: {e}"))
 }
@@ -440,9 +447,6 @@ fn finish(scene: &Scene, options: BuildOptions, pm: PatternMesh) -> Result<Built
     let counters = Arc::new(EvaluationCounters::default());
     let mut effects = Vec::new();
     let mut notes = Vec::new();
-    let off = |notes: &mut Vec<String>, what: String, effect: &str| {
-        notes.push(format!("{what} parsed but not assembled: effect `{effect}` is off"));
-    };
 
     for (nodes, s) in &supports {
         for &n in nodes {
@@ -488,82 +492,7 @@ fn finish(scene: &Scene, options: BuildOptions, pm: PatternMesh) -> Result<Built
     }
 
     // Creases: a law holding only the terms that are on; no connector at all if none is.
-    let mut crease_connectors = Vec::new();
-    if let Some(c) = &scene.creases {
-        let spring = c.stiffness.filter(|_| fx.crease_springs);
-        let damper = c.damping.filter(|_| fx.crease_damping);
-        let actuator = c.actuator.clone().filter(|_| fx.crease_actuation);
-        let fold_to = c.fold_to.filter(|_| fx.crease_actuation);
-        let actuated = actuator.is_some() || fold_to.is_some();
-        for (given, on, what, effect) in [
-            (c.stiffness.is_some(), fx.crease_springs, "[creases] stiffness", "crease_springs"),
-            (c.damping.is_some(), fx.crease_damping, "[creases] damping", "crease_damping"),
-            (
-                c.actuator.is_some() || c.fold_to.is_some(),
-                fx.crease_actuation,
-                "[creases] actuator",
-                "crease_actuation",
-            ),
-        ] {
-            if given && !on {
-                off(&mut notes, what.to_string(), effect);
-            }
-        }
-        if spring.is_some() || damper.is_some() || actuated {
-            let crease_nodes = model.crease_nodes().to_vec();
-            if crease_nodes.is_empty() {
-                notes.push("crease effects are on but the pattern has no creases".into());
-            }
-            let file_angles = match (&fold_to, &scene.pattern) {
-                (Some(_), PatternSpec::Fold(fp)) => crate::spec::fold_to::file_angles(fp, &model),
-                _ => Vec::new(),
-            };
-            for (i, cn) in crease_nodes.iter().enumerate() {
-                let stiffness = spring.as_ref().map(|k| coefficient_at(k, cn));
-                let slots = [cn.tangent, cn.transverse_a, cn.transverse_b];
-                // A slot's reference value is its whole combination (general facets), not its
-                // leading term.
-                let reference = slots.map(|s| s.reference_value(model.gvecs()));
-                let at = || format!("crease node {i} (segment {})", cn.segment);
-                let actuator =
-                    match (&fold_to, stiffness) {
-                        (Some(f), Some(k)) => {
-                            let rest = tsda::fold_angle(&reference[0], &reference[1], &reference[2])
-                                .map_err(|e| build_err(&at(), e))?;
-                            Some(f.actuation(k, rest, file_angles.get(i).copied().unwrap_or(0.0)))
-                        }
-                        (Some(_), None) => return Err(build_err(
-                            "creases.actuator",
-                            "\"fold-to\" needs the crease springs on (effects.crease_springs = true): its moment is \
-                             k(θ0 − θ_target)",
-                        )),
-                        (None, _) => actuator.clone(),
-                    };
-                let law = SceneMomentLaw::new(
-                    stiffness,
-                    damper.as_ref().map(|d| coefficient_at(d, cn)),
-                    actuator,
-                    counters.clone(),
-                    LawFamily::Crease,
-                );
-                let con = CreaseConnector::from_reference(law, slots, reference).map_err(|e| build_err(&at(), e))?;
-                let (stiffness, damping, rest_angle) = (con.law().spring(), con.law().damper(), con.rest_angle());
-                let connector = model.add_crease_connector(Box::new(con), i).map_err(|e| build_err("creases", e))?;
-                crease_connectors.push(CreaseTsdaInfo { connector, crease_node: i, stiffness, damping, rest_angle });
-            }
-            if !crease_nodes.is_empty() {
-                for (on, name) in [
-                    (spring.is_some(), "crease_springs"),
-                    (damper.is_some(), "crease_damping"),
-                    (actuated, "crease_actuation"),
-                ] {
-                    if on {
-                        effects.push(name.to_string());
-                    }
-                }
-            }
-        }
-    }
+    let crease_connectors = creases::add(scene, &mut model, &counters, &mut notes, &mut effects)?;
 
     if fx.connectors {
         for (nodes, s) in &connectors {

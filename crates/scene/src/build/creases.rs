@@ -1,0 +1,93 @@
+//! The crease TSDAs of a scene: one at every crease node, its law holding only the terms that
+//! are on (seed Eq. 10), the `fold-to` actuator resolved per node.
+
+use super::{build_err, coefficient_at, off, CreaseTsdaInfo, EvaluationCounters, LawFamily, SceneMomentLaw};
+use crate::error::{Result, SceneError};
+use crate::spec::{FoldTo, PatternSpec, Scene};
+use ancf_assembly::{CreaseConnector, Model};
+use std::sync::Arc;
+use tsda::Actuation;
+
+/// Add the crease TSDAs of `scene` to `model` (none if no crease term is on); note what is given
+/// but off, list the crease effects assembled.
+pub(super) fn add(
+    scene: &Scene,
+    model: &mut Model,
+    counters: &Arc<EvaluationCounters>,
+    notes: &mut Vec<String>,
+    effects: &mut Vec<String>,
+) -> Result<Vec<CreaseTsdaInfo>> {
+    let mut crease_connectors = Vec::new();
+    let Some(c) = &scene.creases else {
+        return Ok(crease_connectors);
+    };
+    let fx = &scene.effects;
+    let spring = c.stiffness.filter(|_| fx.crease_springs);
+    let damper = c.damping.filter(|_| fx.crease_damping);
+    let actuator = c.actuator.clone().filter(|_| fx.crease_actuation);
+    let fold_to = c.fold_to.filter(|_| fx.crease_actuation);
+    let actuated = actuator.is_some() || fold_to.is_some();
+    for (given, on, what, effect) in [
+        (c.stiffness.is_some(), fx.crease_springs, "[creases] stiffness", "crease_springs"),
+        (c.damping.is_some(), fx.crease_damping, "[creases] damping", "crease_damping"),
+        (c.actuator.is_some() || c.fold_to.is_some(), fx.crease_actuation, "[creases] actuator", "crease_actuation"),
+    ] {
+        if given && !on {
+            off(notes, what.to_string(), effect);
+        }
+    }
+    if spring.is_none() && damper.is_none() && !actuated {
+        return Ok(crease_connectors);
+    }
+    let crease_nodes = model.crease_nodes().to_vec();
+    if crease_nodes.is_empty() {
+        notes.push("crease effects are on but the pattern has no creases".into());
+    }
+    let file_angles = match (&fold_to, &scene.pattern) {
+        (Some(_), PatternSpec::Fold(fp)) => crate::spec::fold_to::file_angles(fp, model),
+        _ => Vec::new(),
+    };
+    for (i, cn) in crease_nodes.iter().enumerate() {
+        let stiffness = spring.as_ref().map(|k| coefficient_at(k, cn));
+        let slots = [cn.tangent, cn.transverse_a, cn.transverse_b];
+        // A slot's reference value is its whole combination (general facets), not its leading term.
+        let reference = slots.map(|s| s.reference_value(model.gvecs()));
+        let at = || format!("crease node {i} (segment {})", cn.segment);
+        let actuator = match &fold_to {
+            Some(f) => {
+                let rest =
+                    tsda::fold_angle(&reference[0], &reference[1], &reference[2]).map_err(|e| build_err(&at(), e))?;
+                Some(fold_to_actuation(f, stiffness, rest, file_angles.get(i).copied().unwrap_or(0.0))?)
+            }
+            None => actuator.clone(),
+        };
+        let damping = damper.as_ref().map(|d| coefficient_at(d, cn));
+        let law = SceneMomentLaw::new(stiffness, damping, actuator, counters.clone(), LawFamily::Crease);
+        let con = CreaseConnector::from_reference(law, slots, reference).map_err(|e| build_err(&at(), e))?;
+        let (stiffness, damping, rest_angle) = (con.law().spring(), con.law().damper(), con.rest_angle());
+        let connector = model.add_crease_connector(Box::new(con), i).map_err(|e| build_err("creases", e))?;
+        crease_connectors.push(CreaseTsdaInfo { connector, crease_node: i, stiffness, damping, rest_angle });
+    }
+    if !crease_nodes.is_empty() {
+        let on = [
+            (spring.is_some(), "crease_springs"),
+            (damper.is_some(), "crease_damping"),
+            (actuated, "crease_actuation"),
+        ];
+        effects.extend(on.iter().filter(|(on, _)| *on).map(|(_, name)| name.to_string()));
+    }
+    Ok(crease_connectors)
+}
+
+/// The `fold-to` schedule of one crease node: it needs the node's spring (its moment is
+/// `k(θ₀ − θ_target)`).
+fn fold_to_actuation(f: &FoldTo, stiffness: Option<f64>, rest: f64, file_angle: f64) -> Result<Actuation> {
+    let k = stiffness.ok_or_else(|| {
+        SceneError::Build(
+            "creases.actuator: \"fold-to\" needs the crease springs on (effects.crease_springs = true): its moment \
+             is k(θ0 − θ_target)"
+                .into(),
+        )
+    })?;
+    Ok(f.actuation(k, rest, file_angle))
+}
