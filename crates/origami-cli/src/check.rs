@@ -23,6 +23,9 @@ pub fn check(path: &Path, set: &[(String, String)]) -> Result<String, CliError> 
     for n in &built.notes {
         let _ = writeln!(text, "note: {n}");
     }
+    for w in &built.warnings {
+        let _ = writeln!(text, "warning: {w}");
+    }
     Ok(text.trim_end().to_string())
 }
 

@@ -624,3 +624,65 @@ fn no_progress_bar_when_stderr_is_not_a_terminal_and_reruns_replace_frames() {
     assert!(stderr(&o).contains("DOF"), "the build summary is shown without --quiet");
     assert_eq!(check_series(&out, 6, 2), 5);
 }
+
+/// FOLD reader warnings (here a valley written at −90°) reach the user: `origami check` lists them
+/// as `warning:` lines and `summary.json` keeps them in `warnings`; a clean file has none.
+#[test]
+fn fold_warnings_are_printed_and_kept_in_the_summary() {
+    let dir = temp_dir("fold_warnings");
+    let fold = |angle: &str| {
+        format!(
+            r#"{{"file_spec": 1.2, "frame_unit": "mm",
+  "vertices_coords": [[0, 0], [10, 0], [10, 10], [0, 10]],
+  "edges_vertices": [[0, 1], [1, 2], [2, 3], [3, 0], [0, 2]],
+  "edges_assignment": ["B", "B", "B", "B", "V"],
+  "edges_foldAngle": [null, null, null, null, {angle}],
+  "faces_vertices": [[0, 1, 2], [0, 2, 3]]}}"#
+        )
+    };
+    std::fs::write(dir.join("odd.fold"), fold("-90")).unwrap();
+    std::fs::write(dir.join("clean.fold"), fold("90")).unwrap();
+    let scene = |file: &str| {
+        format!(
+            r#"[sheet]
+youngs_modulus = "7.09 GPa"
+poisson_ratio = 0.187
+thickness = "0.127 mm"
+density = "1384 kg/m^3"
+[pattern]
+kind = "fold"
+file = "{file}"
+element_size = "5 mm"
+[creases]
+stiffness_per_length = "2e-3 N*m/rad/m"
+[[supports]]
+nodes = "vertex-0"
+kind = "clamped"
+[effects]
+gravity = true
+crease_springs = true
+[integrator]
+kind = "generalized-alpha"
+time_step = "1 ms"
+duration = "2 ms"
+"#
+        )
+    };
+    for (file, warned) in [("odd.fold", true), ("clean.fold", false)] {
+        let path = dir.join(format!("{file}.toml"));
+        std::fs::write(&path, scene(file)).unwrap();
+        let o = origami(&["check", path.to_str().unwrap()]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let text = stdout(&o);
+        let line = text.lines().find(|l| l.starts_with("warning: pattern.file:"));
+        assert_eq!(line.is_some(), warned, "{text}");
+        if warned {
+            assert!(line.unwrap().contains("edges_foldAngle[4]"), "{text}");
+        }
+        let out = dir.join(format!("{file}-out"));
+        let o = run_scene_file(&path, &scene(file), &out);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let warnings = summary(&out)["warnings"].as_array().expect("a warnings list").clone();
+        assert_eq!(warnings.is_empty(), !warned, "{warnings:?}");
+    }
+}

@@ -364,6 +364,7 @@ fn summarize(
         effects: built.effects.clone(),
         assembled: system.effects().to_vec(),
         notes: built.notes.clone(),
+        warnings: built.warnings.clone(),
         dof_total: system.dof_total(),
         dof_free: system.dof_free(),
         plate_elements: system.model().elements().len(),

@@ -48,6 +48,10 @@ pub struct RunSummary {
     pub assembled: Vec<String>,
     /// Notes of the scene builder.
     pub notes: Vec<String>,
+    /// Warnings about the input that did not stop the build (e.g. the FOLD reader's), one line
+    /// each naming its key.
+    #[serde(default)]
+    pub warnings: Vec<String>,
     /// All DOF.
     pub dof_total: usize,
     /// Free DOF.
