@@ -1089,7 +1089,13 @@ fn creases(cx: &Cx, raw: &Spanned<RawCreases>, pattern: &PatternSpec) -> Result<
         Some(a) if fold_to_kind(a) => {
             (None, Some(fold_to::read(cx, "creases.actuator", a, pattern, stiffness.is_some())?))
         }
-        Some(a) => (Some(cx.actuator("creases.actuator", a, Dimension::MOMENT)?), None),
+        Some(a) => {
+            // A crease actuator may also be `fold-to` (dispatched above): say so when the kind is wrong.
+            if let Some(kind) = &a.get_ref().kind {
+                cx.choice("creases.actuator.kind", kind, &["constant", "ramp", "table", "sine", "fold-to"])?;
+            }
+            (Some(cx.actuator("creases.actuator", a, Dimension::MOMENT)?), None)
+        }
     };
     Ok(CreasesSpec { stiffness, damping, actuator, fold_to, distribution })
 }

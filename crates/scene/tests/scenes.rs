@@ -136,6 +136,17 @@ fn wrong_units_and_non_physical_values() {
     assert!(parse(&src).and_then(|s| build(&s)).is_err());
 }
 
+/// A misspelt crease actuator kind lists every crease actuator, `fold-to` included.
+#[test]
+fn crease_actuator_kinds_include_fold_to() {
+    let (src, line) = broken(
+        "stiffness_per_length = \"0.188 N/rad\"",
+        "stiffness_per_length = \"0.188 N/rad\"\nactuator = { kind = \"fold_to\" }",
+    );
+    let e = expect_error(&src, "creases.actuator.kind", line + 1);
+    assert!(e.to_string().contains("fold-to"), "{e}");
+}
+
 #[test]
 fn energy_conserving_newmark_is_read() {
     let (src, _) =
