@@ -93,6 +93,11 @@ pub trait Connector: Send + Sync {
         None
     }
 
+    /// Called with the local coordinates of every accepted state (end of an accepted step or
+    /// load level, [`System::accept_state`](crate::System::accept_state)): a connector with
+    /// memory updates it here — a crease its turn count. Default: nothing.
+    fn accept(&self, _e: &[Vec3]) {}
+
     /// The conservative part of the force: writes `Q_c = −∂V/∂e` into `force` and returns the
     /// potential `V(e)` (dampers, actuators and time-dependent loads left out; a connector with
     /// none of its own returns `Some(0.0)` and zero force). Energy-conserving integration needs it
@@ -180,8 +185,17 @@ impl<L: MomentLaw> Connector for CreaseConnector<L> {
         })
     }
 
+    /// The fold angle on the branch of the last accepted state: past ±180° it keeps counting
+    /// (200°, not −160°); the geometric value itself, bit for bit, while no turn is crossed.
     fn fold_angle(&self, e: &[Vec3]) -> Option<f64> {
-        tsda::fold_angle(&e[0], &e[1], &e[2]).ok()
+        let raw = tsda::fold_angle(&e[0], &e[1], &e[2]).ok()?;
+        let psi = self.tsda.deviation(raw);
+        Some(if psi == tsda::wrap_angle(raw - self.tsda.rest_angle) { raw } else { self.tsda.rest_angle + psi })
+    }
+
+    fn accept(&self, e: &[Vec3]) {
+        // A degenerate state cannot be an accepted one; if it were, the last turn count stays.
+        let _ = self.tsda.accept(&[e[0], e[1], e[2]]);
     }
 
     fn conservative(&self, e: &[Vec3], force: &mut [Vec3]) -> Result<Option<f64>, ConnectorError> {

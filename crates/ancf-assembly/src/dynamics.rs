@@ -53,6 +53,10 @@ impl solver::SecondOrderSystem for Assembled {
         Ok(Some(self.system.potential(&mut self.workspace, q, force)?))
     }
 
+    fn accept_step(&mut self, q: &[f64], v: &[f64], t: f64) {
+        self.system.accept_state(&mut self.workspace, q, v, t);
+    }
+
     fn dof_scale(&self, dof: usize) -> f64 {
         self.system.dof_scale(dof)
     }

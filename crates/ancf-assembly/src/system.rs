@@ -533,6 +533,19 @@ impl System {
         Ok(())
     }
 
+    /// Passes an accepted state to every connector ([`Connector::accept`](crate::Connector::accept):
+    /// a crease's turn count). Allocates nothing.
+    pub fn accept_state(&self, ws: &mut Workspace, q: &[f64], v: &[f64], t: f64) {
+        self.expand(ws, q, v, t);
+        let Workspace { q: full_q, locals, .. } = ws;
+        let local = &mut locals[0];
+        for con in &self.model.connectors {
+            let slots = con.slots();
+            gather(slots, full_q, &mut local.e[..slots.len()]);
+            con.accept(&local.e[..slots.len()]);
+        }
+    }
+
     /// The conservative part of the force and its potential (for energy-conserving integration):
     /// writes `Q_c = −∂V/∂q` on the free DOF into `force` and returns
     /// `V = Σ elastic energy + Σ connector potentials + gravity potential` (the same terms as

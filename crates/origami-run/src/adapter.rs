@@ -62,6 +62,10 @@ impl SecondOrderSystem for Timed<'_> {
     fn potential(&mut self, q: &[f64], force: &mut [f64]) -> Result<Option<f64>, SystemError> {
         self.timed(|s, ws| s.potential(ws, q, force)).map(Some).map_err(|e| Box::new(e) as SystemError)
     }
+    fn accept_step(&mut self, q: &[f64], v: &[f64], t: f64) {
+        // Not an evaluation: the crease turn counts only (no force, not counted or timed).
+        self.system.accept_state(&mut self.ws, q, v, t);
+    }
     fn dof_scale(&self, dof: usize) -> f64 {
         self.system.dof_scale(dof)
     }

@@ -11,18 +11,6 @@ use std::path::{Path, PathBuf};
 
 mod common;
 
-/// The square 10 × 10 mm with one diagonal valley of `angle` degrees.
-fn square(angle: f64) -> String {
-    format!(
-        r#"{{"file_spec": 1.2, "frame_unit": "mm",
-  "vertices_coords": [[0, 0], [10, 0], [10, 10], [0, 10]],
-  "edges_vertices": [[0, 1], [1, 2], [2, 3], [3, 0], [0, 2]],
-  "edges_assignment": ["B", "B", "B", "B", "V"],
-  "edges_foldAngle": [null, null, null, null, {angle}],
-  "faces_vertices": [[0, 1, 2], [0, 2, 3]]}}"#
-    )
-}
-
 fn scene(actuator: &str, integrator: &str) -> String {
     format!(
         r#"{sheet}
@@ -57,7 +45,7 @@ const STATIC: &str = "kind = \"static\"\nload_steps = 10";
 fn dir(test: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("origami-fold-to-{}-{test}", std::process::id()));
     std::fs::create_dir_all(&d).unwrap();
-    std::fs::write(d.join("square.fold"), square(90.0)).unwrap();
+    std::fs::write(d.join("square.fold"), common::square_fold(90.0)).unwrap();
     d
 }
 

@@ -1746,6 +1746,7 @@ where
                 }
             }
         };
+        system.accept_step(integrator.position(), integrator.velocity(), integrator.time());
         let mut stats = stats;
         stats.rejected_attempts = rejected_here;
         t = if last { options.t_end } else { integrator.time() };

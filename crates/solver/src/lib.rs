@@ -146,6 +146,11 @@ pub trait SecondOrderSystem {
     fn potential(&mut self, _q: &[f64], _force: &mut [f64]) -> Result<Option<f64>, SystemError> {
         Ok(None)
     }
+    /// Called by the drivers ([`integrator::simulate`], [`statics`]) with every accepted state —
+    /// the end of an accepted step or load level, never a Newton iterate or a rejected attempt —
+    /// so that a system with memory updates it (a crease's turn count: `tsda::CreaseTsda`).
+    /// Default: nothing.
+    fn accept_step(&mut self, _q: &[f64], _v: &[f64], _t: f64) {}
     /// Characteristic magnitude of each DOF for scale-aware convergence tests (default 1).
     fn dof_scale(&self, _dof: usize) -> f64 {
         1.0

@@ -183,6 +183,8 @@ pub struct StaticSolver {
     eval: Evaluation,
     zero_v: Vec<f64>,
     q_last: Vec<f64>,
+    /// Zero velocities for [`SecondOrderSystem::accept_step`] (a static state is at rest).
+    zero_rates: Vec<f64>,
     q_trial: Vec<f64>,
     /// |K_ii| of the last factorized tangent (scale of the residual test).
     diag_stiffness: Vec<f64>,
@@ -243,6 +245,7 @@ impl StaticSolver {
             eval: Evaluation::new(n, nnz),
             zero_v: vec![0.0; n],
             q_last: vec![0.0; n],
+            zero_rates: vec![0.0; n],
             q_trial: vec![0.0; n],
             diag_stiffness: vec![0.0; n],
             dq: vec![0.0; n],
@@ -337,6 +340,7 @@ impl StaticSolver {
                 Ok(res) => {
                     done = target;
                     self.q_last.copy_from_slice(q);
+                    system.accept_step(q, &self.zero_rates, target);
                     stats.load_levels += 1;
                     stats.load_factor = target;
                     stats.residual = res.residual;

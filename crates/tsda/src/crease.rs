@@ -2,6 +2,8 @@
 //! crease node (design note §5.6), `Q = −M ∇θ`.
 
 use nalgebra::{Matrix3, Vector3};
+use std::f64::consts::{PI, TAU};
+use std::sync::atomic::{AtomicU64, Ordering};
 
 use crate::error::TsdaError;
 use crate::fold_angle::{fold_angle, fold_angle_derivatives, fold_angle_gradient, wrap_angle};
@@ -78,6 +80,14 @@ pub struct CreaseResponse {
 }
 
 /// Torsional spring–damper–actuator on one crease node (seed Eq. 10 on the signed fold angle).
+///
+/// **Past closure.** The geometric fold angle lives in (−π, π]; a crease folded through ±180°
+/// (the plates pass through each other: there is no contact) would jump to the other side and
+/// its spring moment would flip. The connector therefore keeps the deviation `ψ = θ − θ₀` of the
+/// last *accepted* state ([`CreaseTsda::accept`], called by the solver's drivers after every
+/// accepted step or load level) and measures every new state on the branch nearest to it, so
+/// `ψ` — and the moment — stay continuous through any number of turns as long as one step turns
+/// the crease by less than π.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CreaseTsda<L: MomentLaw = LinearSpringDamper> {
     /// The moment law `M(ψ, θ̇, t)`.
@@ -85,6 +95,42 @@ pub struct CreaseTsda<L: MomentLaw = LinearSpringDamper> {
     /// Rest fold angle `θ₀` (compute it from the reference configuration, §5.8:
     /// see [`CreaseTsda::from_reference`]).
     pub rest_angle: f64,
+    accepted: AcceptedDeviation,
+}
+
+/// The continuous deviation `ψ` of the last accepted state (f64 bits; shared reads during an
+/// evaluation, one write per accepted state).
+#[derive(Debug, Default)]
+struct AcceptedDeviation(AtomicU64);
+
+impl AcceptedDeviation {
+    fn get(&self) -> f64 {
+        f64::from_bits(self.0.load(Ordering::Relaxed))
+    }
+    fn set(&self, psi: f64) {
+        self.0.store(psi.to_bits(), Ordering::Relaxed);
+    }
+}
+
+impl Clone for AcceptedDeviation {
+    fn clone(&self) -> Self {
+        Self(AtomicU64::new(self.0.load(Ordering::Relaxed)))
+    }
+}
+
+impl PartialEq for AcceptedDeviation {
+    fn eq(&self, other: &Self) -> bool {
+        self.get() == other.get()
+    }
+}
+
+/// `x` on the branch `x + 2πk` nearest to `near` (`x` itself, bit for bit, when it is within π).
+pub fn unwrap_near(x: f64, near: f64) -> f64 {
+    if (x - near).abs() <= PI || !near.is_finite() {
+        x
+    } else {
+        x + TAU * ((near - x) / TAU).round()
+    }
 }
 
 fn dot3(a: &[Vector3<f64>; 3], b: &[Vector3<f64>; 3]) -> f64 {
@@ -94,7 +140,28 @@ fn dot3(a: &[Vector3<f64>; 3], b: &[Vector3<f64>; 3]) -> f64 {
 impl<L: MomentLaw> CreaseTsda<L> {
     /// Connector with the given law and rest angle.
     pub fn new(law: L, rest_angle: f64) -> Self {
-        Self { law, rest_angle }
+        Self { law, rest_angle, accepted: AcceptedDeviation::default() }
+    }
+
+    /// The deviation `ψ = θ − θ₀` of fold angle `angle` on the branch nearest to the accepted one.
+    pub fn deviation(&self, angle: f64) -> f64 {
+        unwrap_near(wrap_angle(angle - self.rest_angle), self.accepted.get())
+    }
+
+    /// The continuous deviation `ψ` of the last accepted state (0 until one is accepted).
+    pub fn accepted_deviation(&self) -> f64 {
+        self.accepted.get()
+    }
+
+    /// Records `coordinates` as an accepted state: later states are measured on the branch of
+    /// its deviation (turn tracking, see the type's docs).
+    ///
+    /// # Errors
+    /// As [`fold_angle`] (the accepted deviation is then left as it was).
+    pub fn accept(&self, coordinates: &[Vector3<f64>; 3]) -> Result<(), TsdaError> {
+        let th = fold_angle(&coordinates[0], &coordinates[1], &coordinates[2])?;
+        self.accepted.set(self.deviation(th));
+        Ok(())
     }
 
     /// Connector whose rest angle is the fold angle of the reference coordinates
@@ -117,7 +184,7 @@ impl<L: MomentLaw> CreaseTsda<L> {
     /// As [`fold_angle`].
     pub fn potential(&self, coordinates: &[Vector3<f64>; 3]) -> Result<Option<f64>, TsdaError> {
         let th = fold_angle(&coordinates[0], &coordinates[1], &coordinates[2])?;
-        Ok(self.law.potential(wrap_angle(th - self.rest_angle)))
+        Ok(self.law.potential(self.deviation(th)))
     }
 
     /// The conservative part: spring energy `V(ψ)` and `Q_c = −M_e(ψ) ∇θ` (no damper, no
@@ -131,7 +198,7 @@ impl<L: MomentLaw> CreaseTsda<L> {
     ) -> Result<Option<ConservativeForce<[Vector3<f64>; 3]>>, TsdaError> {
         let [rx, ya, yb] = coordinates;
         let g = fold_angle_gradient(rx, ya, yb)?;
-        let psi = wrap_angle(g.angle - self.rest_angle);
+        let psi = self.deviation(g.angle);
         let (Some(v), Some(m)) = (self.law.potential(psi), self.law.elastic_moment(psi)) else {
             return Ok(None);
         };
@@ -146,7 +213,7 @@ impl<L: MomentLaw> CreaseTsda<L> {
         let [rx, ya, yb] = &state.coordinates;
         let g = fold_angle_gradient(rx, ya, yb)?;
         let rate = dot3(&g.gradient, &state.velocities);
-        let psi = wrap_angle(g.angle - self.rest_angle);
+        let psi = self.deviation(g.angle);
         let mv = self.law.evaluate(psi, rate, time);
         let m = mv.moment;
         Ok(CreaseForce {
@@ -186,7 +253,7 @@ impl<L: MomentLaw> CreaseTsda<L> {
         let h = &d.hessian;
         let v = &state.velocities;
         let rate = dot3(g, v);
-        let psi = wrap_angle(d.angle - self.rest_angle);
+        let psi = self.deviation(d.angle);
         let mv = self.law.evaluate(psi, rate, time);
         let (m, k, c) = (mv.moment, mv.d_moment_d_angle, mv.d_moment_d_rate);
         // H ė, block row i
@@ -227,6 +294,42 @@ mod tests {
 
     fn law() -> LinearSpringDamper {
         LinearSpringDamper::new(0.752, 0.3).with_actuator(Actuation::Constant(-0.1))
+    }
+
+    /// Turn tracking: a crease folded from flat through closure to 200° and back, one accepted
+    /// state every 5°, keeps a continuous deviation and moment (without `accept` the deviation
+    /// would jump from +π to −π at closure and the spring would push the wrong way).
+    #[test]
+    fn deviation_stays_continuous_through_closure_and_back() {
+        let rx = Vector3::x();
+        let ya = Vector3::y();
+        let at = |deg: f64| {
+            let r = nalgebra::Rotation3::from_axis_angle(&Vector3::x_axis(), deg.to_radians());
+            [rx, ya, r * (-ya)]
+        };
+        let tsda = CreaseTsda::from_reference(LinearSpringDamper::new(2.0, 0.0), &rx, &ya, &(-ya)).unwrap();
+        let fresh = tsda.clone();
+        let angles: Vec<f64> = (0..=40).chain((0..40).rev()).map(|k| 5.0 * k as f64).collect();
+        let mut previous = 0.0f64;
+        let mut largest = 0.0f64;
+        for &deg in &angles {
+            let e = at(deg);
+            let state = CreaseState { coordinates: e, velocities: [Vector3::zeros(); 3] };
+            let r = tsda.force(&state, 0.0).unwrap();
+            assert_abs_diff_eq!(r.angle_deviation.abs(), deg.to_radians(), epsilon = 1e-12);
+            assert!((r.angle_deviation - previous).abs() <= 5.0f64.to_radians() + 1e-12, "jump at {deg}°");
+            assert_abs_diff_eq!(r.moment.moment, 2.0 * r.angle_deviation, epsilon = 1e-12);
+            tsda.accept(&e).unwrap();
+            previous = r.angle_deviation;
+            largest = largest.max(previous.abs());
+        }
+        assert_abs_diff_eq!(largest, 200f64.to_radians(), epsilon = 1e-12);
+        assert_abs_diff_eq!(tsda.accepted_deviation(), 0.0, epsilon = 1e-12);
+        // A connector that never accepted a state measures 200° as −160° (the geometric branch).
+        let psi = fresh.deviation(fold_angle(&at(200.0)[0], &at(200.0)[1], &at(200.0)[2]).unwrap());
+        assert_abs_diff_eq!(psi.abs(), 160f64.to_radians(), epsilon = 1e-12);
+        assert_eq!(unwrap_near(0.3, 0.0).to_bits(), 0.3f64.to_bits());
+        assert_abs_diff_eq!(unwrap_near(-3.0, 3.0), TAU - 3.0, epsilon = 1e-15);
     }
 
     #[test]

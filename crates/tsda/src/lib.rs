@@ -64,7 +64,7 @@ pub mod moment;
 #[cfg(test)]
 mod test_util;
 
-pub use crease::{CreaseForce, CreaseResponse, CreaseState, CreaseTsda};
+pub use crease::{unwrap_near, CreaseForce, CreaseResponse, CreaseState, CreaseTsda};
 pub use error::{Facet, TsdaError};
 pub use fold_angle::{
     fold_angle, fold_angle_acos, fold_angle_derivatives, fold_angle_gradient, fold_angle_hessian, wrap_angle,

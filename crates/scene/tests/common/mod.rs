@@ -60,3 +60,15 @@ pub fn expect_error_in(src: &str, base: &Path, key: &str, line: usize) -> SceneE
     assert!(msg.contains(key) && msg.contains(&format!("line {line}")), "{msg}");
     err
 }
+
+/// A FOLD square 10 × 10 mm (file unit mm) with one diagonal valley of `angle` degrees.
+pub fn square_fold(angle: f64) -> String {
+    format!(
+        r#"{{"file_spec": 1.2, "frame_unit": "mm",
+  "vertices_coords": [[0, 0], [10, 0], [10, 10], [0, 10]],
+  "edges_vertices": [[0, 1], [1, 2], [2, 3], [3, 0], [0, 2]],
+  "edges_assignment": ["B", "B", "B", "B", "V"],
+  "edges_foldAngle": [null, null, null, null, {angle}],
+  "faces_vertices": [[0, 1, 2], [0, 2, 3]]}}"#
+    )
+}
