@@ -1242,7 +1242,10 @@ fn integrator(cx: &Cx, raw: &Spanned<RawIntegrator>) -> Result<IntegratorSetting
         },
     };
     let tolerance = match &r.tolerance {
-        None => DEFAULT_TOLERANCE,
+        None => match kind {
+            IntegratorKind::Newmark { energy_conserving: true, .. } => MEAN_VALUE_TOLERANCE,
+            _ => DEFAULT_TOLERANCE,
+        },
         Some(v) => {
             cx.checked("integrator.tolerance", v, Dimension::NONE, |x| x > 0.0 && x < 1.0, "must lie in (0, 1)")?
         }
@@ -1277,6 +1280,13 @@ fn integrator(cx: &Cx, raw: &Spanned<RawIntegrator>) -> Result<IntegratorSetting
 /// moves the main job's marker history by 1.5e-7 and its fold angle by 6.3e-7 of their ranges,
 /// the rigid pendulum's tip by 2.6e-8.
 pub const DEFAULT_TOLERANCE: f64 = 1e-6;
+
+/// Default Newton tolerance of the energy-conserving and energy-decaying Newmark forms
+/// (`energy_conserving = true`): their energy balance holds to the Newton tolerance, and it drifts
+/// in proportion to it — on the undamped soft pendulum of `validation/stress/long-run.toml`, 1 s:
+/// 9.3e-9, 7.5e-10 and 4.6e-11 J at 1e-6, 1e-7 and 1e-8, for 10,618, 10,939 and 11,367 Newton
+/// iterations. A scene that asks for a conserving scheme asks for the balance: 1e-8.
+pub const MEAN_VALUE_TOLERANCE: f64 = 1e-8;
 
 /// Read and validate a scene from TOML text (see `docs/scene-format.md`). A relative
 /// `pattern.file` is taken relative to the current directory; [`parse_in`] and

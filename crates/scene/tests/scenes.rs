@@ -161,6 +161,10 @@ fn energy_conserving_newmark_is_read() {
             energy_dissipation: 0.0
         }
     );
+    // The conserving forms default to a tighter Newton tolerance (their balance drifts with it).
+    assert_eq!(built.settings.integrator.tolerance, origami_scene::MEAN_VALUE_TOLERANCE);
+    let plain = build(&parse(&data("simple_fold.toml")).unwrap()).unwrap();
+    assert_eq!(plain.settings.integrator.tolerance, origami_scene::DEFAULT_TOLERANCE);
     let (src, _) = broken(
         "kind = \"generalized-alpha\"\nrho_inf = 0.8",
         "kind = \"newmark\"\nenergy_conserving = true\nenergy_dissipation = 0.1",
