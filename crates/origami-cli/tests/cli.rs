@@ -625,23 +625,25 @@ fn no_progress_bar_when_stderr_is_not_a_terminal_and_reruns_replace_frames() {
     assert_eq!(check_series(&out, 6, 2), 5);
 }
 
-/// FOLD reader warnings (here a valley written at −90°) reach the user: `origami check` lists them
-/// as `warning:` lines and `summary.json` keeps them in `warnings`; a clean file has none.
-#[test]
-fn fold_warnings_are_printed_and_kept_in_the_summary() {
-    let dir = temp_dir("fold_warnings");
-    let fold = |angle: &str| {
-        format!(
-            r#"{{"file_spec": 1.2, "frame_unit": "mm",
+/// A FOLD square 10 × 10 mm (file unit mm) with one diagonal valley of fold angle `angle` (degrees).
+fn fold_square(angle: &str) -> String {
+    format!(
+        r#"{{"file_spec": 1.2, "frame_unit": "mm",
   "vertices_coords": [[0, 0], [10, 0], [10, 10], [0, 10]],
   "edges_vertices": [[0, 1], [1, 2], [2, 3], [3, 0], [0, 2]],
   "edges_assignment": ["B", "B", "B", "B", "V"],
   "edges_foldAngle": [null, null, null, null, {angle}],
   "faces_vertices": [[0, 1, 2], [0, 2, 3]]}}"#
-        )
-    };
-    std::fs::write(dir.join("odd.fold"), fold("-90")).unwrap();
-    std::fs::write(dir.join("clean.fold"), fold("90")).unwrap();
+    )
+}
+
+/// FOLD reader warnings (here a valley written at −90°) reach the user: `origami check` lists them
+/// as `warning:` lines and `summary.json` keeps them in `warnings`; a clean file has none.
+#[test]
+fn fold_warnings_are_printed_and_kept_in_the_summary() {
+    let dir = temp_dir("fold_warnings");
+    std::fs::write(dir.join("odd.fold"), fold_square("-90")).unwrap();
+    std::fs::write(dir.join("clean.fold"), fold_square("90")).unwrap();
     let scene = |file: &str| {
         format!(
             r#"[sheet]
@@ -685,4 +687,52 @@ duration = "2 ms"
         let warnings = summary(&out)["warnings"].as_array().expect("a warnings list").clone();
         assert_eq!(warnings.is_empty(), !warned, "{warnings:?}");
     }
+}
+
+/// A FOLD crease driven statically from flat through closure to 200° and back: the fold-angle
+/// probe keeps counting past 180° (200°, not −160°) and moves by one level's 10° at a time.
+#[test]
+fn fold_angle_probe_counts_past_closure() {
+    let dir = temp_dir("past_closure");
+    std::fs::write(dir.join("square.fold"), fold_square("90")).unwrap();
+    // k = 1 N·mm/rad per crease node; an actuator moment −k·θ holds the crease at θ.
+    let peak = -200f64.to_radians();
+    let scene = format!(
+        r#"[sheet]
+youngs_modulus = "7.09 GPa"
+poisson_ratio = 0.187
+thickness = "0.127 mm"
+density = "1384 kg/m^3"
+[pattern]
+kind = "fold"
+file = "square.fold"
+element_size = "5 mm"
+[creases]
+stiffness_per_node = "1 N*mm/rad"
+actuator = {{ kind = "table", points = [[0, 0], [0.5, "{peak} N*mm"], [1, 0]] }}
+[[supports]]
+nodes = "vertex-1"
+kind = "clamped"
+[effects]
+crease_springs = true
+crease_actuation = true
+[integrator]
+kind = "static"
+load_steps = 40
+[[probes]]
+name = "crease"
+kind = "fold-angle"
+nodes = "creases"
+[output]
+vtk = false
+"#
+    );
+    let (o, out) = run_scene(&dir, &scene);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (header, rows) = csv(&out.join("probes.csv"));
+    let col = header.iter().position(|h| h == "crease.fold_angle").expect("a fold-angle column");
+    let angles: Vec<f64> = rows.iter().map(|r| r[col]).collect();
+    let peak_seen = angles.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+    assert!((peak_seen - 200f64.to_radians()).abs() < 1e-6, "peak {}°", peak_seen.to_degrees());
+    assert!(angles.windows(2).all(|w| (w[1] - w[0]).abs() < 11f64.to_radians()), "{angles:?}");
 }

@@ -339,12 +339,18 @@ impl<'a> Recording<'a> {
     /// Fold angle of every crease node of the current full state (in the workspace), in
     /// [`ancf_assembly::Model::crease_nodes`] order — also at crease nodes without a crease TSDA
     /// (a free hinge), which [`System::fold_angles`] (one angle per TSDA) does not cover.
+    ///
+    /// Past ±180° the angle keeps counting (200°, not −160°): each is taken on the branch nearest
+    /// to the previous record's, as the crease TSDAs do (bit for bit the geometric value while no
+    /// turn is crossed).
     fn compute_crease_angles(&mut self) {
         let full = self.system.full_state(&self.ws);
-        self.crease_angles.clear();
-        for cn in self.system.model().crease_nodes() {
+        let crease_nodes = self.system.model().crease_nodes();
+        self.crease_angles.resize(crease_nodes.len(), f64::NAN);
+        for (cn, angle) in crease_nodes.iter().zip(self.crease_angles.iter_mut()) {
             let [t, a, b] = [&cn.tangent, &cn.transverse_a, &cn.transverse_b].map(|s| s.value(full));
-            self.crease_angles.push(tsda::fold_angle(&t, &a, &b).unwrap_or(f64::NAN));
+            let raw = tsda::fold_angle(&t, &a, &b).unwrap_or(f64::NAN);
+            *angle = tsda::unwrap_near(raw, *angle);
         }
     }
 
