@@ -5,16 +5,11 @@
 //! confirm) and two solves; `docs/performance.md` multiplies by the steps a 1 % answer needs.
 //! Run: `cargo bench -p ancf-benchmarks --bench floor`.
 use ancf_assembly::Output;
-use solver::iteration_solver::{FactorizationMethod, IterationSolver};
-use solver::linear::FactorizationKind;
-use solver::Pattern;
+use ancf_benchmarks::factorized_iteration_matrix;
 
 fn main() {
     divan::main();
 }
-
-/// `c_M` of generalized-α ρ∞ = 0.8 at the main job's step (0.1 ms), in 1/s².
-const MASS_COEFFICIENT: f64 = 3.9e8;
 
 fn main_job() -> origami_scene::BuiltScene {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../validation/scenes/simple-fold.toml");
@@ -40,15 +35,7 @@ fn solve(bencher: divan::Bencher) {
     let built = main_job();
     let system = &built.system;
     let (q, v) = (system.reference_free(), vec![0.0; system.dof_free()]);
-    let mut ws = system.workspace();
-    let (mut f, mut k) = (vec![0.0; q.len()], vec![0.0; system.row_idx().len()]);
-    let out = Output { force: &mut f, stiffness: Some(&mut k), damping: None };
-    system.evaluate(&mut ws, &q, &v, 0.0, out).expect("evaluates");
-    let s: Vec<f64> = k.iter().zip(system.mass()).map(|(k, m)| k + MASS_COEFFICIENT * m).collect();
-    let pattern = Pattern { col_ptr: system.col_ptr(), row_idx: system.row_idx() };
-    let mut solver = IterationSolver::new(q.len(), pattern, FactorizationMethod::Cholesky, FactorizationKind::Auto)
-        .expect("symbolic analysis");
-    solver.factorize(&s).expect("positive definite");
+    let (mut solver, _) = factorized_iteration_matrix(system, &q, &v);
     let rhs: Vec<f64> = (0..q.len()).map(|i| (i as f64 * 0.37).sin()).collect();
     let mut x = rhs.clone();
     bencher.bench_local(|| {

@@ -2,11 +2,8 @@
 //! generalized-α step): numeric Cholesky factorization, one solve (both triangular sweeps), and
 //! the mass product `M w` that every Newton residual needs.
 //! Run: `cargo bench -p ancf-benchmarks --bench linear`.
-use ancf_assembly::Output;
-use ancf_benchmarks::sheet_system;
-use solver::iteration_solver::{FactorizationMethod, IterationSolver};
-use solver::linear::FactorizationKind;
-use solver::Pattern;
+use ancf_benchmarks::{factorized_iteration_matrix, sheet_system};
+use solver::iteration_solver::IterationSolver;
 
 fn main() {
     divan::main();
@@ -15,21 +12,9 @@ fn main() {
 /// 6 × 6 elements ≈ the main job's 375 DOF; 16 × 16 and 40 × 40 for the trend.
 const SIDES: [usize; 3] = [6, 16, 40];
 
-/// `c_M = c₀/((1 − α_f) β h²)` of generalized-α ρ∞ = 0.8 at h = 0.1 ms, in 1/s².
-const MASS_COEFFICIENT: f64 = 3.9e8;
-
 fn factorized(side: usize) -> (IterationSolver, Vec<f64>, usize) {
     let (system, q, v) = sheet_system(side);
-    let mut ws = system.workspace();
-    let mut f = vec![0.0; q.len()];
-    let mut k = vec![0.0; system.row_idx().len()];
-    let out = Output { force: &mut f, stiffness: Some(&mut k), damping: None };
-    system.evaluate(&mut ws, &q, &v, 0.0, out).expect("evaluates");
-    let s: Vec<f64> = k.iter().zip(system.mass()).map(|(k, m)| k + MASS_COEFFICIENT * m).collect();
-    let pattern = Pattern { col_ptr: system.col_ptr(), row_idx: system.row_idx() };
-    let mut solver = IterationSolver::new(q.len(), pattern, FactorizationMethod::Cholesky, FactorizationKind::Auto)
-        .expect("symbolic analysis");
-    solver.factorize(&s).expect("positive definite");
+    let (solver, s) = factorized_iteration_matrix(&system, &q, &v);
     (solver, s, q.len())
 }
 

@@ -34,3 +34,27 @@ pub fn sheet_system(n: usize) -> (ancf_assembly::System, Vec<f64>, Vec<f64>) {
     let v = vec![0.0; q.len()];
     (system, q, v)
 }
+
+/// `c_M = c₀/((1 − α_f) β h²)` of generalized-α ρ∞ = 0.8 at h = 0.1 ms (the main job's step), in 1/s².
+pub const MASS_COEFFICIENT: f64 = 3.9e8;
+
+/// The dynamic iteration matrix `S = c_M M + K` of `system` at `(q, v)`, its values and the
+/// solver holding its Cholesky factorization (as the integrators factorize it).
+pub fn factorized_iteration_matrix(
+    system: &ancf_assembly::System,
+    q: &[f64],
+    v: &[f64],
+) -> (solver::iteration_solver::IterationSolver, Vec<f64>) {
+    use solver::iteration_solver::{FactorizationMethod, IterationSolver};
+    let mut ws = system.workspace();
+    let (mut f, mut k) = (vec![0.0; q.len()], vec![0.0; system.row_idx().len()]);
+    let out = ancf_assembly::Output { force: &mut f, stiffness: Some(&mut k), damping: None };
+    system.evaluate(&mut ws, q, v, 0.0, out).expect("evaluates");
+    let s: Vec<f64> = k.iter().zip(system.mass()).map(|(k, m)| k + MASS_COEFFICIENT * m).collect();
+    let pattern = solver::Pattern { col_ptr: system.col_ptr(), row_idx: system.row_idx() };
+    let method = FactorizationMethod::Cholesky;
+    let mut solver = IterationSolver::new(q.len(), pattern, method, solver::linear::FactorizationKind::Auto)
+        .expect("symbolic analysis");
+    solver.factorize(&s).expect("positive definite");
+    (solver, s)
+}

@@ -40,6 +40,8 @@ pub struct SparseCholesky {
     factored: bool,
     /// Threads of the numeric factorization (the solve stays sequential: it is memory bound).
     par: Par,
+    /// Relative skew part of the last matrix factorized.
+    last_skew: f64,
 }
 
 /// Factor size (stored entries of L) from which the numeric factorization runs on rayon's
@@ -138,6 +140,7 @@ impl SparseCholesky {
             scratch,
             factored: false,
             par,
+            last_skew: 0.0,
         })
     }
 
@@ -161,6 +164,13 @@ impl SparseCholesky {
         self.factored = false;
     }
 
+    /// [`relative_skew`](Self::relative_skew) of the matrix last given to
+    /// [`factorize`](Self::factorize) (what the symmetric factorization dropped), measured in the
+    /// same pass that symmetrises it.
+    pub fn last_relative_skew(&self) -> f64 {
+        self.last_skew
+    }
+
     /// Largest relative skew part `max |S_ij − S_ji| / max |S_ij|` of `values` on the pattern.
     pub fn relative_skew(&self, values: &[f64]) -> f64 {
         let (mut skew, mut size) = (0.0f64, 0.0f64);
@@ -179,9 +189,13 @@ impl SparseCholesky {
     /// Allocates nothing. A non-positive pivot gives [`SolverError::NotPositiveDefinite`].
     pub fn factorize(&mut self, values: &[f64]) -> Result<(), SolverError> {
         self.factored = false;
+        let (mut skew, mut size) = (0.0f64, 0.0f64);
         for (out, &[k, kt]) in self.lower_values.iter_mut().zip(&self.lower_source) {
             *out = if k == kt { values[k] } else { 0.5 * (values[k] + values[kt]) };
+            skew = skew.max((values[k] - values[kt]).abs());
+            size = size.max(values[k].abs());
         }
+        self.last_skew = if size > 0.0 { skew / size } else { 0.0 };
         let sym = SymbolicSparseColMatRef::new_checked(self.n, self.n, &self.lower_col_ptr, None, &self.lower_row_idx);
         let a = SparseColMatRef::new(sym, &self.lower_values);
         let stack = MemStack::new(&mut self.scratch);
@@ -331,6 +345,7 @@ mod tests {
         let mut ch = SparseCholesky::new(n, Pattern { col_ptr: &cp, row_idx: &ri }).unwrap();
         approx::assert_relative_eq!(ch.relative_skew(&v), 0.6 / 3.0, max_relative = 1e-14);
         ch.factorize(&v).unwrap();
+        assert_eq!(ch.last_relative_skew(), ch.relative_skew(&v));
         let x_true = vec![1.0; n];
         let mut x = matvec(&cp, &ri, &sym, &x_true);
         ch.solve_in_place(&mut x).unwrap();

@@ -153,8 +153,9 @@ impl IterationSolver {
         self.counts.factorizations += 1;
         self.norm1 = norm1(&self.col_ptr, values);
         if let Some(ch) = self.cholesky.as_mut() {
-            self.max_skew = self.max_skew.max(ch.relative_skew(values));
-            match ch.factorize(values) {
+            let result = ch.factorize(values);
+            self.max_skew = self.max_skew.max(ch.last_relative_skew());
+            match result {
                 Ok(()) => {
                     self.counts.cholesky += 1;
                     self.path = Some(FactorPath::Cholesky);
