@@ -18,31 +18,11 @@ const LEVELS: usize = 40;
 fn scene() -> String {
     // Positive actuator moments decrease the fold angle: −k·θ drives the crease to θ.
     let peak = -K * PEAK_DEG.to_radians() * 1e3; // N·mm
-    format!(
-        r#"{sheet}
-[pattern]
-kind = "fold"
-file = "square.fold"
-element_size = "5 mm"
-
-[creases]
-stiffness_per_node = "1 N*mm/rad"
-actuator = {{ kind = "table", points = [[0, 0], [0.5, "{peak} N*mm"], [1, 0]] }}
-
-[[supports]]
-nodes = "vertex-1"
-kind = "clamped"
-
-[effects]
-crease_springs = true
-crease_actuation = true
-
-[integrator]
-kind = "static"
-load_steps = {LEVELS}
-"#,
-        sheet = common::PET_SHEET
-    )
+    let creases = format!(
+        "stiffness_per_node = \"1 N*mm/rad\"\nactuator = {{ kind = \"table\", points = [[0, 0], [0.5, \"{peak} N*mm\"], [1, 0]] }}"
+    );
+    let integrator = format!("kind = \"static\"\nload_steps = {LEVELS}");
+    common::square_scene(&creases, "crease_springs = true\ncrease_actuation = true", &integrator)
 }
 
 #[test]

@@ -12,32 +12,9 @@ use std::path::{Path, PathBuf};
 mod common;
 
 fn scene(actuator: &str, integrator: &str) -> String {
-    format!(
-        r#"{sheet}
-[pattern]
-kind = "fold"
-file = "square.fold"
-element_size = "5 mm"
-
-[creases]
-stiffness_per_length = "0.188 N/rad"
-damping_per_length = "1e-4 N*s/rad"
-actuator = {actuator}
-
-[[supports]]
-nodes = "vertex-1"
-kind = "clamped"
-
-[effects]
-crease_springs = true
-crease_damping = true
-crease_actuation = true
-
-[integrator]
-{integrator}
-"#,
-        sheet = common::PET_SHEET
-    )
+    let creases =
+        format!("stiffness_per_length = \"0.188 N/rad\"\ndamping_per_length = \"1e-4 N*s/rad\"\nactuator = {actuator}");
+    common::square_scene(&creases, "crease_springs = true\ncrease_damping = true\ncrease_actuation = true", integrator)
 }
 
 const STATIC: &str = "kind = \"static\"\nload_steps = 10";

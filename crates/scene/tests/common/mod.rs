@@ -72,3 +72,29 @@ pub fn square_fold(angle: f64) -> String {
   "faces_vertices": [[0, 1, 2], [0, 2, 3]]}}"#
     )
 }
+
+/// A scene on `square.fold` (see [`square_fold`]; 5 mm elements, vertex 1 clamped) with the given
+/// `[creases]`, `[effects]` and `[integrator]` table bodies.
+pub fn square_scene(creases: &str, effects: &str, integrator: &str) -> String {
+    format!(
+        r#"{PET_SHEET}
+[pattern]
+kind = "fold"
+file = "square.fold"
+element_size = "5 mm"
+
+[creases]
+{creases}
+
+[[supports]]
+nodes = "vertex-1"
+kind = "clamped"
+
+[effects]
+{effects}
+
+[integrator]
+{integrator}
+"#
+    )
+}
