@@ -48,28 +48,39 @@ fn evaluation_allocates_nothing_after_setup() {
     let system = System::new(model).unwrap();
     let q = system.reference_free();
     let v = vec![0.01; q.len()];
+    // Measured inside a rayon pool: called from outside one, every parallel evaluation injects
+    // its job into rayon's global queue, which allocates a block per 63 jobs (rayon's own,
+    // amortised, not this crate's: it made this test fail now and then). Inside the pool the jobs
+    // go onto the workers' deques, so a count of zero says the element work allocates nothing.
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
+    for parallel in [false, true] {
+        let (evaluations, potentials) = pool.install(|| count_allocations(&system, &q, &v, parallel));
+        assert_eq!(evaluations, 0, "parallel = {parallel}: {evaluations} allocations in 5 evaluations");
+        assert_eq!(potentials, 0, "parallel = {parallel}: {potentials} allocations in 5 potential evaluations");
+    }
+}
+
+/// Allocations during 5 residual + tangent evaluations and during 5 potential evaluations, after
+/// a warm-up evaluation.
+fn count_allocations(system: &System, q: &[f64], v: &[f64], parallel: bool) -> (usize, usize) {
     let nnz = system.row_idx().len();
     let (mut f, mut k, mut c) = (vec![0.0; q.len()], vec![0.0; nnz], vec![0.0; nnz]);
-    for parallel in [false, true] {
-        let mut ws = system.workspace();
-        ws.parallel = parallel;
-        let mut run = |t: f64| {
-            let out = Output { force: &mut f, stiffness: Some(&mut k), damping: Some(&mut c) };
-            system.evaluate(&mut ws, &q, &v, t, out).unwrap();
-        };
-        run(0.0); // warm-up (rayon's thread pool starts here)
-        let before = ALLOCATIONS.load(Ordering::Relaxed);
-        for i in 0..5 {
-            run(0.1 * i as f64);
-        }
-        let count = ALLOCATIONS.load(Ordering::Relaxed) - before;
-        assert_eq!(count, 0, "parallel = {parallel}: {count} allocations in 5 evaluations");
-        // The potential and conservative force (energy-conserving integration) likewise.
-        let before = ALLOCATIONS.load(Ordering::Relaxed);
-        for _ in 0..5 {
-            system.potential(&mut ws, &q, &mut f).unwrap();
-        }
-        let count = ALLOCATIONS.load(Ordering::Relaxed) - before;
-        assert_eq!(count, 0, "parallel = {parallel}: {count} allocations in 5 potential evaluations");
+    let mut ws = system.workspace();
+    ws.parallel = parallel;
+    let mut run = |t: f64| {
+        let out = Output { force: &mut f, stiffness: Some(&mut k), damping: Some(&mut c) };
+        system.evaluate(&mut ws, q, v, t, out).unwrap();
+    };
+    run(0.0); // warm-up
+    let before = ALLOCATIONS.load(Ordering::Relaxed);
+    for i in 0..5 {
+        run(0.1 * i as f64);
     }
+    let evaluations = ALLOCATIONS.load(Ordering::Relaxed) - before;
+    // The potential and conservative force (energy-conserving integration) likewise.
+    let before = ALLOCATIONS.load(Ordering::Relaxed);
+    for _ in 0..5 {
+        system.potential(&mut ws, q, &mut f).unwrap();
+    }
+    (evaluations, ALLOCATIONS.load(Ordering::Relaxed) - before)
 }
