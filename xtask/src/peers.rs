@@ -3,8 +3,9 @@
 //! runs each code: ours the release `origami` binary with our default solver settings, timed as
 //! a whole process (outputs included); Exudyn with its default solver settings, `exu.SolveDynamic`
 //! timed inside the script and the whole script timed as a process. Both record the same corner
-//! at every step; the histories are compared. With `--steps`, also accuracy against cost at fixed
-//! steps, each code against a fine-step reference of its own (4×4 meshes). Writes the "Peers: Exudyn side by side" section of
+//! at every step; the histories are compared. With `--steps`, also accuracy against cost
+//! (`peers_accuracy`: fixed steps, and our adaptive step at equal accuracy where `origami` has
+//! `integrator.accuracy`). Writes the "Peers: Exudyn side by side" section of
 //! `docs/performance.md` and the raw numbers to `target/peers/peers.csv`. Not run in CI (it
 //! installs Exudyn from PyPI into `target/peers-venv`: `peers_exudyn`).
 
@@ -52,9 +53,6 @@ const PROBLEMS: [Problem; 2] = [
 const STEP_MS: f64 = 0.1;
 const DURATION: &str = "0.1 s";
 const MESHES: [usize; 2] = [4, 8];
-/// The step study: fixed steps (ms) against a reference at `REFERENCE_STEP_MS`, on the 4×4 meshes.
-const STUDY_STEPS_MS: [f64; 3] = [0.1, 0.2, 0.4];
-const REFERENCE_STEP_MS: f64 = 0.025;
 
 const SECTION: &str = "## Peers: Exudyn side by side";
 
@@ -176,43 +174,28 @@ pub fn main(opts: Options) -> Result<bool, String> {
             compared.push((problem, n, pair));
         }
     }
-    let mut steps = Vec::new();
-    if opts.steps {
-        for problem in &PROBLEMS {
-            let reference = study.pair(problem, 4, REFERENCE_STEP_MS)?;
-            for &h in &STUDY_STEPS_MS {
-                let pair = study.pair(problem, 4, h)?;
-                let errors = step_errors(problem, &pair, &reference)?;
-                csv.push(csv_row("steps", problem, 4, h, &pair, Some(errors)));
-                steps.push((problem, h, pair, errors));
-            }
-            csv.push(csv_row("reference", problem, 4, REFERENCE_STEP_MS, &reference, None));
+    let steps = if opts.steps { Some(accuracy::run(&mut study, &PROBLEMS)?) } else { None };
+    if let Some(steps) = &steps {
+        for r in &steps.rows {
+            csv.push(csv_row("steps", r.problem, accuracy::STUDY_MESH, r.h, &r.pair, Some(r.errors)));
         }
+        for (problem, reference) in &steps.references {
+            csv.push(csv_row("reference", problem, accuracy::STUDY_MESH, accuracy::REFERENCE_STEP_MS, reference, None));
+        }
+        csv.extend(steps.adaptive.iter().map(adaptive_csv_row));
     }
     let load_end = load_average();
     let csv_path = work.join("peers.csv");
     let text = data::csv_text(&CSV_HEADER.map(str::to_string), csv);
     std::fs::write(&csv_path, text).map_err(|e| format!("cannot write {}: {e}", csv_path.display()))?;
     eprintln!("wrote {}", csv_path.display());
-    let md = section(&opts, &compared, &steps, [&load_start, &load_end]);
+    let md = section(&opts, &compared, steps.as_ref(), [&load_start, &load_end]);
     write_section(&runner::root().join("docs").join("performance.md"), md.text())?;
     print!("{}", md.text());
     Ok(true)
 }
 
-/// Errors of the two codes at one step against their own references (fraction of range).
-fn step_errors(problem: &Problem, pair: &Pair, reference: &Pair) -> Result<[f64; 2], String> {
-    let ours = history(&pair.ours.probes, &format!("{}.", problem.probe))?;
-    let ours_ref = history(&reference.ours.probes, &format!("{}.", problem.probe))?;
-    let theirs = history(&pair.theirs.probe, "")?;
-    let theirs_ref = history(&reference.theirs.probe, "")?;
-    let e = |a: &(Vec<f64>, [Vec<f64>; 3]), b: &(Vec<f64>, [Vec<f64>; 3])| {
-        numerics::compare(&a.0, &a.1[2], &b.0, &b.1[2]).max_pct() / 100.0
-    };
-    Ok([e(&ours, &ours_ref), e(&theirs, &theirs_ref)])
-}
-
-const CSV_HEADER: [&str; 22] = [
+const CSV_HEADER: [&str; 23] = [
     "kind",
     "problem",
     "elements",
@@ -235,6 +218,7 @@ const CSV_HEADER: [&str; 22] = [
     "corner_distance_of_z_range",
     "our_error_of_range",
     "exudyn_error_of_range",
+    "accuracy",
 ];
 
 fn csv_row(kind: &str, p: &Problem, n: usize, h: f64, pair: &Pair, errors: Option<[f64; 2]>) -> Vec<String> {
@@ -263,13 +247,35 @@ fn csv_row(kind: &str, p: &Problem, n: usize, h: f64, pair: &Pair, errors: Optio
         format!("{}", a.distance / a.z.range),
         errors.map(|e| format!("{}", e[0])).unwrap_or_default(),
         errors.map(|e| format!("{}", e[1])).unwrap_or_default(),
+        String::new(),
     ]
+}
+
+/// An adaptive run of ours (kind `adaptive`): our columns, its error and its accuracy target
+/// (our columns empty for a failed run).
+fn adaptive_csv_row(r: &accuracy::AdaptiveRun) -> Vec<String> {
+    let mut row = vec![String::new(); CSV_HEADER.len()];
+    row[0] = "adaptive".into();
+    row[1] = r.problem.key.into();
+    row[2] = format!("{n}x{n}", n = accuracy::STUDY_MESH);
+    row[3] = format!("{STEP_MS}");
+    row[22] = format!("{}", r.accuracy);
+    if let Ok((o, error)) = &r.result {
+        let s = &o.summary;
+        row[4] = format!("{}", s.dof_free);
+        row[5] = format!("{}", o.wall);
+        row[6] = o.cpu_s.map(|c| format!("{c}")).unwrap_or_default();
+        row[7] = format!("{}", s.newton_iterations);
+        row[8] = format!("{}", s.factorizations);
+        row[20] = format!("{error}");
+    }
+    row
 }
 
 fn section(
     opts: &Options,
     compared: &[(&Problem, usize, Pair)],
-    steps: &[(&Problem, f64, Pair, [f64; 2])],
+    steps: Option<&accuracy::Steps>,
     load: [&str; 2],
 ) -> Md {
     let mut md = Md::default();
@@ -365,11 +371,60 @@ fn section(
         ],
         &rows,
     );
-    notes(&mut md, compared, !steps.is_empty());
-    if !steps.is_empty() {
-        step_table(&mut md, steps);
+    time_table(&mut md, compared);
+    notes(&mut md, compared, steps);
+    if let Some(steps) = steps {
+        accuracy::step_table(&mut md, steps);
+        accuracy::adaptive_table(&mut md, steps);
     }
     md
+}
+
+/// Where our whole-process time goes (summary.json's wall times) beside Exudyn's counts.
+fn time_table(md: &mut Md, compared: &[(&Problem, usize, Pair)]) {
+    md.line(
+        "Where the time goes: ours from `summary.json` (assembly = residuals and tangents, the \
+         factorizations and triangular solves, output on the calling thread, and the rest of the \
+         process — start-up, scene building, the output thread's join), Exudyn's from its solver's \
+         counters.",
+    );
+    md.blank();
+    let rows: Vec<Vec<String>> = compared
+        .iter()
+        .map(|(p, n, pair)| {
+            let (o, t) = (&pair.ours, &pair.theirs);
+            let w = &o.summary.wall_time_s;
+            let (f, s) = (w.factorization.unwrap_or(0.0), w.solve.unwrap_or(0.0));
+            vec![
+                p.what.to_string(),
+                format!("{n}×{n}"),
+                fmt_s(o.wall),
+                fmt_s(w.assembly),
+                format!("{} ({})", fmt_s(f), o.summary.factorizations),
+                fmt_s(s),
+                fmt_s(w.output),
+                fmt_s(o.wall - w.assembly - f - s - w.output),
+                format!("{} / {}", t.get("newton_iterations"), t.get("jacobians")),
+                fmt_s(t.get("solve_s") / t.get("newton_iterations")),
+            ]
+        })
+        .collect();
+    md.table(
+        &[
+            "problem",
+            "mesh",
+            "ours: process",
+            "assembly",
+            "factorizations (count)",
+            "solves",
+            "output",
+            "rest",
+            "Exudyn Newton its / Jacobians",
+            "Exudyn solve per Newton it",
+        ],
+        &rows,
+    );
+    md.blank();
 }
 
 /// Our integrator settings as the runs report them (summary.json, defaults filled in).
@@ -383,63 +438,62 @@ fn our_settings(compared: &[(&Problem, usize, Pair)]) -> String {
     format!("{scheme}, {} Newton, tolerance {:e}", i.newton, i.tolerance)
 }
 
-fn notes(md: &mut Md, compared: &[(&Problem, usize, Pair)], with_steps: bool) {
-    let worst_ratio =
-        compared.iter().map(|(_, _, p)| p.theirs.get("solve_s") / p.ours.wall).fold(f64::INFINITY, f64::min);
-    let worst_diff = compared.iter().map(|(_, _, p)| p.agreement.z.max_pct()).fold(0.0, f64::max);
+fn notes(md: &mut Md, compared: &[(&Problem, usize, Pair)], steps: Option<&accuracy::Steps>) {
+    let mut verdicts = Vec::new();
+    for &n in &MESHES {
+        let at: Vec<&Pair> = compared.iter().filter(|c| c.1 == n).map(|c| &c.2).collect();
+        if at.is_empty() {
+            continue;
+        }
+        let ratio = at.iter().map(|p| p.theirs.get("solve_s") / p.ours.wall).fold(f64::INFINITY, f64::min);
+        let diff = at.iter().map(|p| p.agreement.z.max_pct()).fold(0.0, f64::max);
+        verdicts.push(format!(
+            "at {n}×{n} our whole process is at least {ratio:.1}× faster than Exudyn's solve (target ≥ 10×: {}) \
+             and the corner histories agree within {} of their range (target 2 %: {})",
+            if ratio >= 10.0 { "holds" } else { "does not hold" },
+            fmt_pct(diff),
+            if diff <= 2.0 { "holds" } else { "does not hold" },
+        ));
+    }
     md.line(&format!(
-        "Against the issue's targets (#11, deliver 8): at the same mesh and step our whole process is \
-         at least {worst_ratio:.1}× faster than Exudyn's solve on every compared case (target ≥ 10×: {}); \
-         the corner histories agree within {} of their range (target 2 %: {}). The two elements differ \
-         in their bending measure — Exudyn's thin plate measures curvature per reference length, \
+        "Against the issue's targets (#11, deliver 8), at the same mesh and step: {}. The two elements \
+         differ in their bending measure — Exudyn's thin plate measures curvature per reference length, \
          n̂·r_xx/|r_x|, ours n̂·r_xx in the reference frame — so differences of the order strain × bending \
          are expected where the plate stretches while it bends; both also differ in quadrature (5×5 \
          against 4×4) and in ρ∞ (0.9 against 0.8). Over 0.1 s the Dufva–Shabana plate is still close \
          to free fall (½gt² = 49.05 mm at 0.1 s), so its corner history mostly tests mass, gravity and \
          the pin; the soft pendulum's corner swings about its hinge and tests the elastic response and \
          the ground springs as well.",
-        if worst_ratio >= 10.0 { "holds" } else { "does not hold" },
-        fmt_pct(worst_diff),
-        if worst_diff <= 2.0 { "holds" } else { "does not hold" },
+        verdicts.join("; "),
     ));
     md.blank();
-    md.line(&format!(
-        "**Equal accuracy (the issue's ≥ 30× point) is not measured**: it needs our adaptive stepping \
-         with an accuracy target (issue #11, deliver 4), which does not exist yet. Instead, {} \
-         accuracy against cost for both codes at fixed steps ({:?} ms), each against a fine-step \
-         reference of its own at {REFERENCE_STEP_MS} ms (so it measures time-discretisation error \
-         only, not the difference between the elements).",
-        if with_steps { "the table below gives" } else { "`cargo xtask peers --steps` adds (not run for this table)" },
-        STUDY_STEPS_MS,
-    ));
+    match steps {
+        None => md.line(&format!(
+            "`cargo xtask peers --steps` (not run for this table) adds accuracy against cost for both codes \
+             at fixed steps ({:?} ms, {m}×{m} meshes), each against a fine-step reference of its own at \
+             {} ms, and equal accuracy: our adaptive step at accuracy targets against Exudyn's fixed steps.",
+            accuracy::STUDY_STEPS_MS,
+            accuracy::REFERENCE_STEP_MS,
+            m = accuracy::STUDY_MESH,
+        )),
+        Some(steps) => match accuracy::worst_equal_ratio(steps) {
+            Some((r, unmatched)) => md.line(&format!(
+                "At equal accuracy (last table below) our adaptive runs are at least {r:.1}× faster than \
+                 Exudyn's solve at each of its fixed steps that one of our runs matches (target ≥ 30×: {}){}.",
+                if r >= 30.0 { "holds" } else { "does not hold" },
+                if unmatched > 0 {
+                    format!("; {unmatched} of Exudyn's fixed steps are more accurate than all our adaptive runs")
+                } else {
+                    String::new()
+                },
+            )),
+            None => md.line(
+                "The tables below give accuracy against cost at fixed steps; equal accuracy is not measured \
+                 (see below).",
+            ),
+        },
+    }
     md.blank();
-}
-
-fn step_table(md: &mut Md, steps: &[(&Problem, f64, Pair, [f64; 2])]) {
-    md.line(&format!(
-        "Accuracy against cost, 4×4 meshes, 0.1 s: error = largest |Δz| of the corner against the same \
-         code at h = {REFERENCE_STEP_MS} ms, over the reference's range."
-    ));
-    md.blank();
-    let rows: Vec<Vec<String>> = steps
-        .iter()
-        .map(|(p, h, pair, e)| {
-            let (o, t) = (&pair.ours, &pair.theirs);
-            vec![
-                p.what.to_string(),
-                format!("{h} ms"),
-                fmt_pct(100.0 * e[0]),
-                format!("{} ({} CPU)", fmt_s(o.wall), cpu(o.cpu_s)),
-                fmt_pct(100.0 * e[1]),
-                format!("{} ({} CPU)", fmt_s(t.get("solve_s")), fmt_s(t.get("solve_cpu_s"))),
-                format!("{:.1}×", t.get("solve_s") / o.wall),
-            ]
-        })
-        .collect();
-    md.table(
-        &["problem", "step", "our error", "ours: process", "Exudyn error", "Exudyn: solve", "ratio (wall)"],
-        &rows,
-    );
 }
 
 /// Replaces the section `SECTION` of `path` (from its heading to the next `## ` heading or the end)
@@ -466,6 +520,9 @@ fn replace_section(old: &str, body: &str) -> String {
         None => format!("{}\n\n{body}\n", old.trim_end()),
     }
 }
+
+#[path = "peers_accuracy.rs"]
+mod accuracy;
 
 #[cfg(test)]
 #[path = "peers_tests.rs"]
