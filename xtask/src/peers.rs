@@ -476,22 +476,11 @@ fn notes(md: &mut Md, compared: &[(&Problem, usize, Pair)], steps: Option<&accur
             accuracy::REFERENCE_STEP_MS,
             m = accuracy::STUDY_MESH,
         )),
-        Some(steps) => match accuracy::worst_equal_ratio(steps) {
-            Some((r, unmatched)) => md.line(&format!(
-                "At equal accuracy (last table below) our adaptive runs are at least {r:.1}× faster than \
-                 Exudyn's solve at each of its fixed steps that one of our runs matches (target ≥ 30×: {}){}.",
-                if r >= 30.0 { "holds" } else { "does not hold" },
-                if unmatched > 0 {
-                    format!("; {unmatched} of Exudyn's fixed steps are more accurate than all our adaptive runs")
-                } else {
-                    String::new()
-                },
-            )),
-            None => md.line(
-                "The tables below give accuracy against cost at fixed steps; equal accuracy is not measured \
-                 (see below).",
-            ),
-        },
+        Some(steps) => md.line(&accuracy::equal_verdict(steps, &PROBLEMS).unwrap_or_else(|| {
+            "The tables below give accuracy against cost at fixed steps; equal accuracy is not measured \
+             (see below)."
+                .into()
+        })),
     }
     md.blank();
 }

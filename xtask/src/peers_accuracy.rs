@@ -106,6 +106,42 @@ fn accuracy_key(bin: &Path, work: &Path) -> Result<bool, String> {
     }
 }
 
+/// Our adaptive runs of `problem` down the ladder of targets, until one is at least as accurate
+/// as Exudyn's finest fixed step (`finest`, so every Exudyn step has a match) or the error stops
+/// falling (it falls by less than half from the previous target: finer targets buy nothing). A
+/// failed run is recorded and the ladder goes on.
+fn ladder<'a>(
+    study: &mut Study,
+    problem: &'a Problem,
+    reference: &(Vec<f64>, [Vec<f64>; 3]),
+    finest: f64,
+) -> Vec<AdaptiveRun<'a>> {
+    let mut runs = Vec::new();
+    let mut previous = f64::INFINITY;
+    for &accuracy in &ACCURACY_TARGETS {
+        let label = format!("{}-{STUDY_MESH}x{STUDY_MESH}-accuracy-{accuracy:e}", problem.key);
+        let result = adaptive_scene(problem, accuracy)
+            .and_then(|t| study.ours.run(&label, &t))
+            .and_then(|run| Ok((z_error(&our_history(problem, &run)?, reference), run)))
+            .map(|(e, run)| (run, e));
+        let stop = match &result {
+            Ok((_, e)) => *e <= finest || *e > 0.5 * previous,
+            Err(e) => {
+                eprintln!("  {label}: {e}");
+                false
+            }
+        };
+        if let Ok((_, e)) = &result {
+            previous = *e;
+        }
+        runs.push(AdaptiveRun { problem, accuracy, result });
+        if stop {
+            break;
+        }
+    }
+    runs
+}
+
 /// Runs the study: references, fixed steps, and our adaptive runs where the key exists.
 pub(super) fn run<'a>(study: &mut Study, problems: &'a [Problem]) -> Result<Steps<'a>, String> {
     let with_key = accuracy_key(&study.ours.bin, &study.work)?;
@@ -121,18 +157,10 @@ pub(super) fn run<'a>(study: &mut Study, problems: &'a [Problem]) -> Result<Step
             steps.rows.push(StepRow { problem, h, pair, errors });
         }
         if with_key {
-            let our_reference = our_history(problem, &reference.ours)?;
-            for &accuracy in &ACCURACY_TARGETS {
-                let label = format!("{}-{STUDY_MESH}x{STUDY_MESH}-accuracy-{accuracy:e}", problem.key);
-                let result = adaptive_scene(problem, accuracy)
-                    .and_then(|t| study.ours.run(&label, &t))
-                    .and_then(|run| Ok((z_error(&our_history(problem, &run)?, &our_reference), run)))
-                    .map(|(e, run)| (run, e));
-                if let Err(e) = &result {
-                    eprintln!("  {label}: {e}");
-                }
-                steps.adaptive.push(AdaptiveRun { problem, accuracy, result });
-            }
+            let finest = steps.rows.iter().filter(|r| r.problem.key == problem.key).map(|r| r.errors[1]);
+            let finest = finest.fold(f64::INFINITY, f64::min);
+            let runs = ladder(study, problem, &our_history(problem, &reference.ours)?, finest);
+            steps.adaptive.extend(runs);
         }
         steps.references.push((problem, reference));
     }
@@ -327,15 +355,36 @@ fn match_cells(m: &Match) -> Vec<String> {
     ]
 }
 
-/// The smallest equal-accuracy ratio, and how many of Exudyn's steps none of our adaptive runs
-/// matched; `None` without adaptive runs.
-pub(super) fn worst_equal_ratio(steps: &Steps) -> Option<(f64, usize)> {
+/// The verdict on the issue's ≥ 30× at equal accuracy, per problem: the range of the ratios over
+/// Exudyn's fixed steps that one of our adaptive runs matches; `None` without adaptive runs.
+pub(super) fn equal_verdict(steps: &Steps, problems: &[Problem]) -> Option<String> {
     if !steps.with_key {
         return None;
     }
-    let m = matches(steps);
-    let worst = m.iter().filter_map(ratio).fold(f64::INFINITY, f64::min);
-    Some((worst, m.iter().filter(|m| ratio(m).is_none()).count()))
+    let all = matches(steps);
+    let parts: Vec<String> = problems
+        .iter()
+        .map(|p| {
+            let m: Vec<&Match> = all.iter().filter(|m| m.exudyn.problem.key == p.key).collect();
+            let r: Vec<f64> = m.iter().filter_map(|m| ratio(m)).collect();
+            let (lo, hi) = (r.iter().copied().fold(f64::INFINITY, f64::min), r.iter().copied().fold(0.0, f64::max));
+            let unmatched = m.len() - r.len();
+            let range = if r.is_empty() { "no step matched".into() } else { format!("{lo:.1}–{hi:.1}×") };
+            let rest = if unmatched > 0 {
+                format!(", {unmatched} finer step(s) more accurate than all our runs")
+            } else {
+                String::new()
+            };
+            format!("{}: {range} over {} matched steps{rest}", p.what, r.len())
+        })
+        .collect();
+    let worst = all.iter().filter_map(ratio).fold(f64::INFINITY, f64::min);
+    Some(format!(
+        "At equal accuracy (last table below), Exudyn's solve at each of its fixed steps against the cheapest of \
+         our adaptive runs at least as accurate — {} (target ≥ 30× at every step: {}).",
+        parts.join("; "),
+        if worst >= 30.0 { "holds" } else { "does not hold" }
+    ))
 }
 
 #[cfg(test)]
