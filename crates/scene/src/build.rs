@@ -9,6 +9,7 @@ use origami_patterns::PatternMesh;
 use std::collections::BTreeMap;
 use std::sync::Arc;
 
+mod contact;
 mod creases;
 mod effects;
 mod law;
@@ -194,6 +195,8 @@ fn finish(scene: &Scene, options: BuildOptions, pm: PatternMesh) -> Result<Built
     let loads: Vec<_> = scene.loads.iter().map(|s| with_nodes(&s.nodes).map(|n| (n, s))).collect::<Result<_>>()?;
     let probe_nodes: Vec<_> = scene.probes.iter().map(|p| with_nodes(&p.nodes)).collect::<Result<_>>()?;
     let node_sets = pm.sets.clone();
+    // The plates as contact surfaces, only if a contact effect is on (the model consumes the mesh).
+    let surfaces = scene.effects.ground_contact.then(|| ::contact::PlateSurface::of_sheet(&pm.mesh));
 
     let mut a = Assembly {
         scene,
@@ -215,6 +218,7 @@ fn finish(scene: &Scene, options: BuildOptions, pm: PatternMesh) -> Result<Built
     let crease_connectors = creases::add(scene, &mut a.model, &a.counters, &mut a.notes, &mut a.effects)?;
     a.connectors(&connectors)?;
     a.loads(&loads)?;
+    a.ground_contact(surfaces.as_deref())?;
     let probes = probes::resolve(&a.model, &scene.probes, probe_nodes, &crease_connectors)?;
 
     let system = System::new(a.model).map_err(|e| build_err("assembly", e))?;

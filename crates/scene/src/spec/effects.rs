@@ -2,7 +2,8 @@
 //! that is on has its data.
 
 use super::cursor::{Cx, V};
-use super::types::{CreasesSpec, Effects};
+use super::types::{CreasesSpec, Effects, EFFECT_COUNT};
+use super::GroundContactSpec;
 use crate::error::{Result, SceneError};
 use serde::Deserialize;
 use toml::Spanned;
@@ -20,19 +21,20 @@ pub(crate) struct RawEffects {
     pub loads: V,
     pub membrane: V,
     pub bending: V,
+    pub ground_contact: V,
 }
 
 /// Read `[effects]` (absent: [`Effects::default`]): the effects and, for each in
 /// [`Effects::list`] order, the line that set it (the table's line if not written, else 1).
-pub(crate) fn read(cx: &Cx, raw: Option<&Spanned<RawEffects>>) -> Result<(Effects, [usize; 9])> {
+pub(crate) fn read(cx: &Cx, raw: Option<&Spanned<RawEffects>>) -> Result<(Effects, [usize; EFFECT_COUNT])> {
     let mut effects = Effects::default();
-    let mut lines = [1usize; 9];
+    let mut lines = [1usize; EFFECT_COUNT];
     let Some(e) = raw else {
         return Ok((effects, lines));
     };
     let r = e.get_ref();
     let d = Effects::default();
-    let fields: [(&str, &V, bool, &mut bool); 9] = [
+    let fields: [(&str, &V, bool, &mut bool); EFFECT_COUNT] = [
         ("gravity", &r.gravity, d.gravity, &mut effects.gravity),
         ("masses", &r.masses, d.masses, &mut effects.masses),
         ("crease_springs", &r.crease_springs, d.crease_springs, &mut effects.crease_springs),
@@ -42,6 +44,7 @@ pub(crate) fn read(cx: &Cx, raw: Option<&Spanned<RawEffects>>) -> Result<(Effect
         ("loads", &r.loads, d.loads, &mut effects.loads),
         ("membrane", &r.membrane, d.membrane, &mut effects.membrane),
         ("bending", &r.bending, d.bending, &mut effects.bending),
+        ("ground_contact", &r.ground_contact, d.ground_contact, &mut effects.ground_contact),
     ];
     for (i, (name, v, default, slot)) in fields.into_iter().enumerate() {
         *slot = cx.boolean(&format!("effects.{name}"), v, default)?;
@@ -54,7 +57,7 @@ pub(crate) fn read(cx: &Cx, raw: Option<&Spanned<RawEffects>>) -> Result<(Effect
 /// there; else the error names the effect's line from `lines`).
 pub(crate) fn check_crease_data(
     effects: &Effects,
-    lines: &[usize; 9],
+    lines: &[usize; EFFECT_COUNT],
     creases: Option<&CreasesSpec>,
     creases_line: Option<usize>,
 ) -> Result<()> {
@@ -77,6 +80,23 @@ pub(crate) fn check_crease_data(
                 reason: format!("effects.{effect} = true needs it in [creases]"),
             });
         }
+    }
+    Ok(())
+}
+
+/// `ground_contact = true` needs `[world] ground`.
+pub(crate) fn check_ground(
+    effects: &Effects,
+    lines: &[usize; EFFECT_COUNT],
+    ground: Option<&GroundContactSpec>,
+) -> Result<()> {
+    if effects.ground_contact && ground.is_none() {
+        return Err(SceneError::Missing {
+            key: "world.ground".into(),
+            line: lines[9],
+            reason: "effects.ground_contact = true needs `ground = { point = [...], normal = [...] }` in [world]"
+                .into(),
+        });
     }
     Ok(())
 }

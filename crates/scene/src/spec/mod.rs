@@ -27,6 +27,7 @@ pub use fold_pattern::{FoldPattern, FoldReference};
 pub use fold_to::FoldTo;
 pub use integrator::{DEFAULT_TOLERANCE, MEAN_VALUE_TOLERANCE};
 pub use types::*;
+pub use world::GroundContactSpec;
 
 use crate::error::{Result, SceneError};
 use cursor::{toml_error, Cx, V};
@@ -91,7 +92,9 @@ pub fn parse_in(src: &str, base: &Path) -> Result<Scene> {
     let connectors = connectors::read(&cx, &raw.connectors)?;
     let loads = loads::read(&cx, &raw.loads)?;
     let (gravity, gravity_given) = world::read(&cx, raw.world.as_ref())?;
+    let ground = world::ground(&cx, raw.world.as_ref())?;
     let (effects, effect_lines) = effects::read(&cx, raw.effects.as_ref())?;
+    effects::check_ground(&effects, &effect_lines, ground.as_ref())?;
     let creases_line = raw.creases.as_ref().map(|c| cx.line(c));
     effects::check_crease_data(&effects, &effect_lines, creases.as_ref(), creases_line)?;
     let probes = probes::read(&cx, &raw.probes)?;
@@ -108,6 +111,7 @@ pub fn parse_in(src: &str, base: &Path) -> Result<Scene> {
         loads,
         gravity,
         gravity_given,
+        ground,
         effects,
         integrator,
         probes,

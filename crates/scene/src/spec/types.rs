@@ -31,6 +31,8 @@ pub struct Effects {
     pub membrane: bool,
     /// Plate bending energy.
     pub bending: bool,
+    /// Contact of the sheet with the ground plane (`[world] ground`).
+    pub ground_contact: bool,
 }
 
 impl Default for Effects {
@@ -46,13 +48,17 @@ impl Default for Effects {
             loads: false,
             membrane: true,
             bending: true,
+            ground_contact: false,
         }
     }
 }
 
+/// Number of effects in [`Effects::list`].
+pub const EFFECT_COUNT: usize = 10;
+
 impl Effects {
     /// Every effect by its `[effects]` name, with its state.
-    pub fn list(&self) -> [(&'static str, bool); 9] {
+    pub fn list(&self) -> [(&'static str, bool); EFFECT_COUNT] {
         [
             ("gravity", self.gravity),
             ("masses", self.masses),
@@ -63,6 +69,7 @@ impl Effects {
             ("loads", self.loads),
             ("membrane", self.membrane),
             ("bending", self.bending),
+            ("ground_contact", self.ground_contact),
         ]
     }
 }
@@ -357,6 +364,8 @@ pub struct Scene {
     pub gravity: [f64; 3],
     /// Whether `[world] gravity` was written.
     pub gravity_given: bool,
+    /// The ground plane (`[world] ground`), if written.
+    pub ground: Option<super::GroundContactSpec>,
     /// Effects.
     pub effects: Effects,
     /// Integrator.
