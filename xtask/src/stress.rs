@@ -3,14 +3,17 @@
 //! written from the results (fast variants of the same cases: `crates/origami-cli/tests/stress.rs`).
 //! This file holds the runner (`Ctx`, `Out`) and the row helpers; the cases are in
 //! `stress/fold_cases.rs` (the crease angle: through flat, nearly closed, snap-through, divergence)
-//! and `stress/step_cases.rs` (thin sheets, large steps, long runs), the document in `stress/doc.rs`.
+//! and `stress/step_cases.rs` (thin sheets, large steps, long runs), `stress/contact_cases.rs` (the drop onto the ground),
+//! the document in `stress/doc.rs`.
 
+mod contact_cases;
 mod doc;
 mod fold_cases;
 mod step_cases;
 
 use crate::data::Table;
 use crate::runner;
+use contact_cases::ground_drop;
 use fold_cases::{bistable_snap, divergence, nearly_closed, snap, through_flat};
 use origami_run::{Rejection, RunStatus, RunSummary};
 use std::path::PathBuf;
@@ -229,6 +232,7 @@ pub fn main() -> Result<bool, String> {
     snap(&mut ctx, &mut rows)?;
     bistable_snap(&mut ctx, &mut rows)?;
     divergence(&mut ctx, &mut rows)?;
+    ground_drop(&mut ctx, &mut rows)?;
     eprintln!("fuzz (case 8):");
     let fuzz = crate::fuzz::run(&crate::fuzz::Options::full())?;
     row(
