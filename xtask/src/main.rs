@@ -6,8 +6,9 @@
 //!   `origami` CLI: figures in `validation/figures/` and `docs/validation.md`; `--quick` runs coarse
 //!   meshes over short spans and compares them with `validation/reference/` (exit 1 on drift);
 //!   `--update-references` regenerates those references.
-//! * `work-precision [--quick]` — error against a reference versus wall time for mesh, time step,
-//!   integrator, Newton variant and quadrature; cost against size; results appended to
+//! * `work-precision [--quick] [--sizes]` — error against a reference versus wall time for mesh,
+//!   time step, integrator, Newton variant and quadrature; cost against size (`--sizes`: only
+//!   that); results appended to
 //!   `docs/performance.md` and figures in `validation/figures/`.
 //! * `stress` — the numerical-stability stress scenes of `validation/stress/`; every criterion is
 //!   evaluated from the runs and `docs/robustness.md` is written (exit 1 if one fails); it ends
@@ -34,13 +35,14 @@ mod peers_spec;
 mod plot;
 mod report;
 mod runner;
+mod sizes;
 mod speed;
 mod stress;
 mod validate;
 mod workprec;
 
 const USAGE: &str =
-    "usage: cargo xtask ci | validate [--quick] [--update-references] | work-precision [--quick] | stress | fuzz \
+    "usage: cargo xtask ci | validate [--quick] [--update-references] | work-precision [--quick] [--sizes] | stress | fuzz \
      [--inputs N] [--seed S] [--threads T] [--replay FILE] | speed [--baseline REV [--baseline-bin PATH]] [--quick] \
      | peers [--quick] [--steps]";
 
@@ -83,9 +85,10 @@ fn main() -> ExitCode {
             quick: flags.contains(&"--quick"),
             update_references: flags.contains(&"--update-references"),
         })),
-        Some("work-precision") if known(&["--quick"]) => {
-            finish(workprec::main(workprec::Options { quick: flags.contains(&"--quick") }))
-        }
+        Some("work-precision") if known(&["--quick", "--sizes"]) => finish(workprec::main(workprec::Options {
+            quick: flags.contains(&"--quick"),
+            sizes: flags.contains(&"--sizes"),
+        })),
         Some("stress") if flags.is_empty() => finish(stress::main()),
         Some("fuzz") => finish(fuzz::main(&flags)),
         Some("peers") if known(&["--quick", "--steps"]) => {

@@ -1,5 +1,5 @@
-//! `cargo xtask work-precision [--quick]`: error against a reference versus wall time, and cost
-//! growth with size.
+//! `cargo xtask work-precision [--quick] [--sizes]`: error against a reference versus wall time,
+//! and cost growth with size ([`crate::sizes`]; `--sizes` runs only that).
 
 use crate::data;
 use crate::numerics::{self, compare};
@@ -11,6 +11,8 @@ use toml::Value;
 
 pub struct Options {
     pub quick: bool,
+    /// Only the size study (`crate::sizes`).
+    pub sizes: bool,
 }
 
 const BEGIN: &str = "<!-- BEGIN cargo xtask work-precision (generated; do not edit) -->";
@@ -279,69 +281,25 @@ fn run_case(runner: &mut Runner, c: &WpCase) -> Result<CaseResult, String> {
     })
 }
 
-struct ScalePoint {
-    cells: i64,
-    dof: usize,
-    elements: usize,
-    steps: usize,
-    per_step: f64,
-    per_step_total: f64,
-    rss_mb: Option<f64>,
-}
-
-fn scaling(runner: &mut Runner, quick: bool) -> Result<Vec<ScalePoint>, String> {
-    let (base, _) = runner::base_scene("miura-2x2.toml")?;
-    let cells: Vec<i64> = if quick { vec![2, 4] } else { vec![2, 4, 8, 16, 32] };
-    let steps = 4;
-    let dt = 0.1e-3;
-    let mut out = Vec::new();
-    for n in cells {
-        let mut s = base.clone();
-        data::set_key(&mut s, "pattern.cells", Value::Array(vec![Value::Integer(n), Value::Integer(n)]));
-        data::set_key(&mut s, "pattern.elements_per_facet", Value::Array(vec![Value::Integer(1), Value::Integer(1)]));
-        // Issue 11's size targets are stated for full Newton: a tangent and a factorization at
-        // every iteration, the cost that grows fastest with size.
-        data::set_key(&mut s, "integrator.newton", Value::String("full".into()));
-        let kind = data::get(&s, "integrator.kind").and_then(|v| v.as_str()).unwrap_or("generalized-alpha").to_string();
-        if kind == "static" {
-            data::set_key(&mut s, "integrator.load_steps", Value::Integer(steps));
-        } else {
-            data::set_key(&mut s, "integrator.time_step", Value::Float(dt));
-            data::set_key(&mut s, "integrator.duration", Value::Float(dt * steps as f64));
-            data::set_key(&mut s, "integrator.adaptive", Value::Boolean(false));
-        }
-        data::set_key(&mut s, "output.vtk", Value::Boolean(false));
-        data::remove_key(&mut s, "output.frame_interval");
-        eprint!("  scaling: {n}×{n} cells:");
-        let run = runner.run(&format!("scale-miura-{n}x{n}"), &s)?;
-        let sm = &run.summary;
-        let steps = sm.accepted_steps.max(1);
-        let w = &sm.wall_time_s;
-        let stepping = w.assembly + w.factorization.unwrap_or(0.0).max(0.0) + w.solve.unwrap_or(0.0).max(0.0);
-        out.push(ScalePoint {
-            cells: n,
-            dof: sm.dof_free,
-            elements: sm.plate_elements,
-            steps: sm.accepted_steps,
-            per_step: stepping / steps as f64,
-            per_step_total: run.wall_time() / steps as f64,
-            rss_mb: run.peak_rss_kb.map(|k| k as f64 / 1024.0),
-        });
-    }
-    Ok(out)
-}
-
 fn splice(doc: &str, section: &str) -> String {
-    let block = format!("{BEGIN}\n{section}{END}\n");
-    match (doc.find(BEGIN), doc.find(END)) {
+    splice_block(doc, section, BEGIN, END)
+}
+
+/// `doc` with the block between `begin` and `end` replaced by `section` (appended if absent).
+pub fn splice_block(doc: &str, section: &str, begin: &str, end: &str) -> String {
+    let block = format!("{begin}\n{section}{end}\n");
+    match (doc.find(begin), doc.find(end)) {
         (Some(a), Some(b)) if b > a => {
-            format!("{}{}{}", &doc[..a], block, doc[b + END.len()..].trim_start_matches('\n'))
+            format!("{}{}{}", &doc[..a], block, doc[b + end.len()..].trim_start_matches('\n'))
         }
         _ => format!("{}\n{}", doc.trim_end_matches('\n').to_string() + "\n", block),
     }
 }
 
 pub fn main(opts: Options) -> Result<bool, String> {
+    if opts.sizes {
+        return crate::sizes::main(opts.quick);
+    }
     let start = Instant::now();
     let bin = runner::build_cli()?;
     let work = runner::target_dir().join("xtask-work").join(if opts.quick { "wp-quick" } else { "work-precision" });
@@ -354,10 +312,6 @@ pub fn main(opts: Options) -> Result<bool, String> {
         }
         eprintln!("  … {:.0} s elapsed", start.elapsed().as_secs_f64());
     }
-    let scale = scaling(&mut runner, opts.quick).unwrap_or_else(|e| {
-        eprintln!("error: scaling study: {e}");
-        Vec::new()
-    });
 
     let mut md = Md::default();
     md.h2("Work-precision (`cargo xtask work-precision`)");
@@ -471,75 +425,6 @@ pub fn main(opts: Options) -> Result<bool, String> {
         md.blank();
     }
 
-    if !scale.is_empty() {
-        md.h3("Cost against size: Miura-ori n×n cells (1 element per facet, 4 steps, full Newton)");
-        let dofs: Vec<f64> = scale.iter().map(|s| s.dof as f64).collect();
-        let t_fit = numerics::loglog_fit(&dofs, &scale.iter().map(|s| s.per_step).collect::<Vec<_>>());
-        let m_fit = numerics::loglog_fit(&dofs, &scale.iter().filter_map(|s| s.rss_mb).collect::<Vec<_>>())
-            .filter(|_| scale.iter().all(|s| s.rss_mb.is_some()));
-        let rows: Vec<Vec<String>> = scale
-            .iter()
-            .map(|s| {
-                vec![
-                    format!("{0}×{0}", s.cells),
-                    s.elements.to_string(),
-                    s.dof.to_string(),
-                    s.steps.to_string(),
-                    fmt_s(s.per_step),
-                    fmt_s(s.per_step_total),
-                    s.rss_mb.map_or("n/a".into(), |m| format!("{m:.0} MB")),
-                ]
-            })
-            .collect();
-        md.table(
-            &[
-                "cells",
-                "elements",
-                "free DOF",
-                "steps",
-                "time / step (assembly + factorization + solve)",
-                "wall / step (incl. setup)",
-                "peak RSS",
-            ],
-            &rows,
-        );
-        md.line(&format!(
-            "Least-squares fits on log-log axes over all {} sizes: time per step ∝ DOF^{}{}. Peak RSS from \
-             `/usr/bin/time -v` (the child's maximum resident set size).",
-            scale.len(),
-            t_fit.map_or("?".into(), |f| format!("{:.2}", f.0)),
-            m_fit.map_or(String::new(), |f| format!(", peak RSS ∝ DOF^{:.2}", f.0))
-        ));
-        md.blank();
-        let series = vec![
-            Series::marked("time per step (s)", scale.iter().map(|s| (s.dof as f64, s.per_step)).collect()),
-            Series::marked(
-                "peak RSS (GB)",
-                scale.iter().filter_map(|s| s.rss_mb.map(|m| (s.dof as f64, m / 1024.0))).collect(),
-            ),
-        ];
-        let fig = runner::root().join("validation").join("figures").join("scaling-miura");
-        if let Ok(files) = plot::chart(
-            &fig,
-            &Chart {
-                title: "Miura-ori n×n cells: cost against size",
-                x_label: "free DOF",
-                y_label: "time per step (s) / peak RSS (GB)",
-                log_x: true,
-                log_y: true,
-                guides: Vec::new(),
-            },
-            &series,
-        ) {
-            for f in files.iter().filter(|f| f.ends_with(".png")) {
-                let name =
-                    std::path::Path::new(f).file_name().map(|n| n.to_string_lossy().to_string()).unwrap_or_default();
-                md.line(&format!("![{name}](../validation/figures/{name})"));
-                md.blank();
-            }
-        }
-    }
-
     md.h3("Recommended settings (from the data above)");
     if recs.is_empty() {
         md.line("No case produced results.");
@@ -569,6 +454,9 @@ pub fn main(opts: Options) -> Result<bool, String> {
     let doc = std::fs::read_to_string(&path).unwrap_or_else(|_| "# Performance\n".into());
     std::fs::write(&path, splice(&doc, md.text())).map_err(|e| e.to_string())?;
     println!("wrote {} ({:.0} s)", path.display(), start.elapsed().as_secs_f64());
+    if let Err(e) = crate::sizes::write(&mut runner, opts.quick) {
+        eprintln!("error: size study: {e}");
+    }
     Ok(!results.is_empty())
 }
 

@@ -46,7 +46,10 @@ pub use pipeline::{integrator_for, run, Observer, RunOptions, StepEvent};
 pub use recorder::Recorder;
 pub use recording::{Recorded, Recording, ENERGY_HEADER};
 pub use rejections::{Counting, NewtonRejection, Rejection, RejectionLog, REJECTION_LOG_LIMIT};
-pub use summary::{Coefficients, Files, IntegratorSummary, RunStatus, RunSummary, Scheme, Stepping, WallTimes};
+pub use summary::{
+    CholeskySummary, Coefficients, Files, IntegratorSummary, OrderingSummary, RunStatus, RunSummary, Scheme, Stepping,
+    WallTimes,
+};
 
 use origami_scene::{BuiltScene, IntegratorKind};
 use std::path::Path;

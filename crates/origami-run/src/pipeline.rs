@@ -5,9 +5,12 @@ use crate::adapter::Timed;
 use crate::error::{Result, RunError};
 use crate::recorder::Recorder;
 use crate::rejections::{Counting, Rejection, RejectionLog};
-use crate::summary::{Coefficients, Files, IntegratorSummary, RunStatus, RunSummary, WallTimes};
+use crate::summary::{
+    CholeskySummary, Coefficients, Files, IntegratorSummary, OrderingSummary, RunStatus, RunSummary, WallTimes,
+};
 use ancf_assembly::{Output, System};
 use origami_scene::{BuiltScene, IntegratorKind, IntegratorSettings, NewtonKind};
+use solver::cholesky::Ordering;
 use solver::integrator::{
     simulate, AdaptiveStep, DriverOptions, GeneralizedAlpha, GeneralizedAlphaForm, Integrator, Newmark, NewtonOptions,
     NewtonStrategy,
@@ -161,7 +164,8 @@ pub fn run(built: &Arc<BuiltScene>, options: &RunOptions, observer: &mut dyn Obs
     let (evaluations, evaluate) = (sys.evaluations, sys.evaluate_time);
     let condition = coefficients.map(|c| condition_estimate(system, &q0, &v0, 0.0, c));
     let mut summary = summarize(built, options, st, static_run, evaluations, evaluate);
-    set_condition(&mut summary, static_run, coefficients, condition);
+    summary.cholesky = condition.as_ref().and_then(|c| c.1.clone());
+    set_condition(&mut summary, static_run, coefficients, condition.map(|c| c.0));
     Ok(summary)
 }
 
@@ -399,6 +403,7 @@ fn summarize(
         condition_estimate_error: None,
         condition_matrix: String::new(),
         condition_coefficients: None,
+        cholesky: None,
         energy_balance: recorded.balance.report(!static_run),
         probe_rows: recorded.probe_rows,
         energy_rows: recorded.energy_rows,
@@ -439,19 +444,46 @@ fn set_condition(
 /// integrator factorizes it: Cholesky of the symmetric part, LU where that is not positive
 /// definite — not a separate COLAMD LU of the whole `S`, which on large sheets cost more time
 /// and memory before the first step than the steps themselves (docs/performance.md).
-fn condition_estimate(system: &System, q: &[f64], v: &[f64], t: f64, c: IterationCoefficients) -> Result<f64> {
+fn condition_estimate(
+    system: &System,
+    q: &[f64],
+    v: &[f64],
+    t: f64,
+    c: IterationCoefficients,
+) -> (Result<f64>, Option<CholeskySummary>) {
     let n = system.dof_free();
     let nnz = system.row_idx().len();
     let mut ws = system.workspace();
     let mut ev = Evaluation::new(n, nnz);
     let Evaluation { force, stiffness, damping } = &mut ev;
-    system
-        .evaluate(&mut ws, q, v, t, Output { force, stiffness: Some(stiffness), damping: Some(damping) })
-        .map_err(RunError::Evaluation)?;
+    if let Err(e) =
+        system.evaluate(&mut ws, q, v, t, Output { force, stiffness: Some(stiffness), damping: Some(damping) })
+    {
+        return (Err(RunError::Evaluation(e)), None);
+    }
     let mut s = vec![0.0; nnz];
     let pattern = Pattern { col_ptr: system.col_ptr(), row_idx: system.row_idx() };
-    let estimate = iteration_matrix(c, system.mass(), &ev.damping, &ev.stiffness, &mut s)
+    let mut solver = match iteration_matrix(c, system.mass(), &ev.damping, &ev.stiffness, &mut s)
         .and_then(|_| IterationSolver::new(n, pattern, FactorizationMethod::Cholesky, FactorizationKind::Auto))
-        .and_then(|mut solver| solver.factorize(&s).and_then(|_| solver.condition_estimate()));
-    estimate.map_err(RunError::Solver)
+    {
+        Ok(solver) => solver,
+        Err(e) => return (Err(RunError::Solver(e)), None),
+    };
+    let factor = solver.cholesky().map(|ch| CholeskySummary {
+        matrix_lower_nnz: ch.lower_nnz(),
+        orderings: ch
+            .ordering_costs()
+            .iter()
+            .map(|o| OrderingSummary {
+                ordering: match o.ordering {
+                    Ordering::Amd => "amd".into(),
+                    Ordering::NestedDissection => "nested-dissection".into(),
+                },
+                factor_nnz: o.factor_nnz,
+                flops: o.flops,
+            })
+            .collect(),
+    });
+    let estimate = solver.factorize(&s).and_then(|_| solver.condition_estimate());
+    (estimate.map_err(RunError::Solver), factor)
 }

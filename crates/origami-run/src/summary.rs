@@ -93,6 +93,10 @@ pub struct RunSummary {
     /// The coefficients of that matrix, as the integrator reports them.
     #[serde(default)]
     pub condition_coefficients: Option<Coefficients>,
+    /// The sparse Cholesky factor of that matrix (the integrator's analysis of the same pattern):
+    /// `None` when none was set up.
+    #[serde(default)]
+    pub cholesky: Option<CholeskySummary>,
     /// The energy balance.
     pub energy_balance: EnergyBalance,
     /// Data rows of probes.csv.
@@ -133,6 +137,27 @@ pub struct WallTimes {
     pub output_files: f64,
     /// The whole run.
     pub total: f64,
+}
+
+/// Fill and work of the iteration matrix's sparse Cholesky factor.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CholeskySummary {
+    /// Entries of the matrix's lower triangle (diagonal included).
+    pub matrix_lower_nnz: usize,
+    /// The orderings compared, the one used first: `amd` or `nested-dissection`, the factor's
+    /// stored entries and one numeric factorization's flops.
+    pub orderings: Vec<OrderingSummary>,
+}
+
+/// One ordering's factor.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct OrderingSummary {
+    /// `amd` or `nested-dissection`.
+    pub ordering: String,
+    /// Stored entries of L.
+    pub factor_nnz: usize,
+    /// Floating-point operations of one numeric factorization.
+    pub flops: f64,
 }
 
 /// The result files, relative to the output folder.

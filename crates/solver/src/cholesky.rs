@@ -8,13 +8,16 @@
 //! negligible for creases (docs/solver.md measures both).
 //!
 //! The ordering is AMD on the symmetric pattern (COLAMD, which LU uses, orders for `SᵀS`: more
-//! fill and flops). Symbolic analysis — ordering, elimination tree, supernodes — happens once in
+//! fill and flops) or, from [`NESTED_DISSECTION_MIN_DOF`] unknowns on, nested dissection of the
+//! pattern's graph ([`crate::ordering`]) when its factorization needs fewer flops — on Miura-ori
+//! sheets from about 30,000 DOF (docs/performance.md). Symbolic analysis — ordering, elimination tree, supernodes — happens once in
 //! [`SparseCholesky::new`]; [`SparseCholesky::factorize`] reuses it, the factor storage and one
 //! scratch buffer. A non-positive pivot is reported as [`SolverError::NotPositiveDefinite`], so
 //! the caller ([`crate::linear::IterationSolver`]) can fall back to LU for that factorization.
 
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::linalg::cholesky::llt::factor::{LltParams, LltRegularization};
+use faer::perm::PermRef;
 use faer::sparse::linalg::cholesky::{
     factorize_symbolic_cholesky, CholeskySymbolicParams, LltRef, SymbolicCholesky, SymmetricOrdering,
 };
@@ -23,6 +26,7 @@ use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
 use faer::{Conj, MatMut, Par, Side, Spec};
 
 use crate::linear::validate_pattern;
+use crate::ordering::{factor_flops, nested_dissection};
 use crate::{Pattern, SolverError};
 
 /// Sparse LLᵀ of the symmetric part of a matrix with a fixed, structurally symmetric pattern.
@@ -42,6 +46,79 @@ pub struct SparseCholesky {
     par: Par,
     /// Relative skew part of the last matrix factorized.
     last_skew: f64,
+    /// The cost of each ordering analysed, the one used first.
+    costs: Vec<OrderingCost>,
+}
+
+/// A fill-reducing ordering of [`SparseCholesky`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Ordering {
+    /// Approximate minimum degree (faer's AMD).
+    Amd,
+    /// Nested dissection of the pattern's graph ([`nested_dissection`]).
+    NestedDissection,
+}
+
+/// What one ordering costs: the factor's stored entries and one numeric factorization's flops.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct OrderingCost {
+    /// The ordering.
+    pub ordering: Ordering,
+    /// Stored entries of L (supernodal: dense supernode blocks, explicit zeros included).
+    pub factor_nnz: usize,
+    /// [`factor_flops`] of the factorization.
+    pub flops: f64,
+}
+
+/// Size from which nested dissection is tried beside AMD: below it the orderings differ little
+/// and the second symbolic analysis is not worth its time.
+pub const NESTED_DISSECTION_MIN_DOF: usize = 1_000;
+
+/// Symbolic factorization of the lower triangle `lower` of `pattern` with `ordering`, or with AMD
+/// and, from [`NESTED_DISSECTION_MIN_DOF`] on, nested dissection: the one with fewer
+/// [`factor_flops`]. Also returns the cost of each ordering analysed, the kept one first.
+fn symbolic_analysis(
+    lower: SymbolicSparseColMatRef<'_, usize>,
+    pattern: Pattern<'_>,
+    ordering: Option<Ordering>,
+) -> Result<(SymbolicCholesky<usize>, Vec<OrderingCost>), SolverError> {
+    // faer's AUTO threshold picks the simplicial path for these matrices, which measured 3–16×
+    // slower than supernodal on sheets of 375–15,933 DOF (issue #11).
+    let params = CholeskySymbolicParams {
+        supernodal_flop_ratio_threshold: SupernodalThreshold::FORCE_SUPERNODAL,
+        ..Default::default()
+    };
+    let analyse = |ordering: Ordering| {
+        let (fwd, inv);
+        let order = match ordering {
+            Ordering::Amd => SymmetricOrdering::Amd,
+            Ordering::NestedDissection => {
+                (fwd, inv) = nested_dissection(pattern);
+                SymmetricOrdering::Custom(PermRef::new_checked(&fwd, &inv, lower.nrows()))
+            }
+        };
+        let symbolic = factorize_symbolic_cholesky(lower, Side::Lower, order, params)
+            .map_err(|e| SolverError::Factorization(format!("symbolic Cholesky ({ordering:?}): {e:?}")))?;
+        let cost = OrderingCost { ordering, factor_nnz: symbolic.len_val(), flops: factor_flops(&symbolic) };
+        Ok::<_, SolverError>((symbolic, cost))
+    };
+    let candidates = match ordering {
+        Some(o) => vec![o],
+        None if lower.nrows() < NESTED_DISSECTION_MIN_DOF => vec![Ordering::Amd],
+        None => vec![Ordering::Amd, Ordering::NestedDissection],
+    };
+    let mut best: Option<SymbolicCholesky<usize>> = None;
+    let mut costs: Vec<OrderingCost> = Vec::new();
+    for o in candidates {
+        let (symbolic, cost) = analyse(o)?;
+        if costs.first().map_or(true, |kept| cost.flops < kept.flops) {
+            best = Some(symbolic);
+            costs.insert(0, cost);
+        } else {
+            costs.push(cost);
+        }
+    }
+    best.map(|b| (b, costs)).ok_or_else(|| SolverError::Factorization("no ordering analysed".into()))
 }
 
 /// Factor size (stored entries of L) from which the numeric factorization runs on rayon's
@@ -80,7 +157,7 @@ pub fn transpose_positions(pattern: Pattern<'_>) -> Result<Vec<usize>, (usize, u
 }
 
 impl SparseCholesky {
-    /// Symbolic analysis (AMD ordering, supernodal structure) of a structurally symmetric
+    /// Symbolic analysis (ordering, supernodal structure) of a structurally symmetric
     /// `pattern` of size `dof`.
     pub fn new(dof: usize, pattern: Pattern<'_>) -> Result<Self, SolverError> {
         Self::with_threads(dof, pattern, None)
@@ -91,6 +168,17 @@ impl SparseCholesky {
     /// Both give bitwise the same factor: faer's parallel supernodal kernels split the work by
     /// output block, not by the order of the sums (tested).
     pub fn with_threads(dof: usize, pattern: Pattern<'_>, parallel: Option<bool>) -> Result<Self, SolverError> {
+        Self::with_options(dof, pattern, parallel, None)
+    }
+
+    /// [`with_threads`](Self::with_threads) with the ordering chosen by the caller instead of by
+    /// flop count (`None`: the cheaper of AMD and nested dissection, see [`Ordering`]).
+    pub fn with_options(
+        dof: usize,
+        pattern: Pattern<'_>,
+        parallel: Option<bool>,
+        ordering: Option<Ordering>,
+    ) -> Result<Self, SolverError> {
         validate_pattern(dof, pattern)?;
         let mirror = transpose_positions(pattern).map_err(|(i, j)| {
             SolverError::InvalidPattern(format!("pattern is not symmetric: ({j}, {i}) present, ({i}, {j}) missing"))
@@ -108,17 +196,8 @@ impl SparseCholesky {
             }
             lower_col_ptr.push(lower_row_idx.len());
         }
-        let symbolic = {
-            let sym = SymbolicSparseColMatRef::new_checked(dof, dof, &lower_col_ptr, None, &lower_row_idx);
-            // faer's AUTO threshold picks the simplicial path for these matrices, which measured
-            // 3–16× slower than supernodal on sheets of 375–15,933 DOF (issue #11).
-            let params = CholeskySymbolicParams {
-                supernodal_flop_ratio_threshold: SupernodalThreshold::FORCE_SUPERNODAL,
-                ..Default::default()
-            };
-            factorize_symbolic_cholesky(sym, Side::Lower, SymmetricOrdering::Amd, params)
-                .map_err(|e| SolverError::Factorization(format!("symbolic Cholesky: {e:?}")))?
-        };
+        let sym = SymbolicSparseColMatRef::new_checked(dof, dof, &lower_col_ptr, None, &lower_row_idx);
+        let (symbolic, costs) = symbolic_analysis(sym, pattern, ordering)?;
         let parallel = parallel.unwrap_or(symbolic.len_val() >= PARALLEL_FACTOR_NNZ);
         let par = if parallel { Par::rayon(0) } else { Par::Seq };
         let req = StackReq::or(
@@ -141,6 +220,7 @@ impl SparseCholesky {
             factored: false,
             par,
             last_skew: 0.0,
+            costs,
         })
     }
 
@@ -152,6 +232,26 @@ impl SparseCholesky {
     /// Stored entries of the factor L.
     pub fn factor_nnz(&self) -> usize {
         self.factor.len()
+    }
+
+    /// The fill-reducing ordering chosen by the symbolic analysis.
+    pub fn ordering(&self) -> Ordering {
+        self.costs[0].ordering
+    }
+
+    /// Floating-point operations of one numeric factorization ([`factor_flops`]).
+    pub fn factor_flops(&self) -> f64 {
+        self.costs[0].flops
+    }
+
+    /// Stored entries of the lower triangle of the matrix (diagonal included).
+    pub fn lower_nnz(&self) -> usize {
+        self.lower_row_idx.len()
+    }
+
+    /// The cost of each ordering the symbolic analysis compared, the one used first.
+    pub fn ordering_costs(&self) -> &[OrderingCost] {
+        &self.costs
     }
 
     /// Whether a valid factorization is held.
@@ -318,6 +418,48 @@ mod tests {
         seq.solve_in_place(&mut a).unwrap();
         par.solve_in_place(&mut b).unwrap();
         assert!(a.iter().zip(&b).all(|(x, y)| x.to_bits() == y.to_bits()), "solutions differ");
+    }
+
+    #[test]
+    fn keeps_the_cheaper_ordering_and_both_solve() {
+        // 20 × 20 nodes × 9 unknowns = 3,600 DOF: above NESTED_DISSECTION_MIN_DOF.
+        let (n, cp, ri, v) = grid_blocks(20, 9);
+        let pattern = Pattern { col_ptr: &cp, row_idx: &ri };
+        let auto = SparseCholesky::new(n, pattern).unwrap();
+        let costs = auto.ordering_costs();
+        assert_eq!(costs.len(), 2);
+        assert!(costs[0].flops <= costs[1].flops, "{costs:?}");
+        assert_eq!(
+            (auto.ordering(), auto.factor_flops(), auto.factor_nnz()),
+            (costs[0].ordering, costs[0].flops, costs[0].factor_nnz)
+        );
+        let x_true: Vec<f64> = (0..n).map(|i| (i as f64 * 0.11).cos()).collect();
+        let b = matvec(&cp, &ri, &v, &x_true);
+        for ordering in [Ordering::Amd, Ordering::NestedDissection] {
+            let mut ch = SparseCholesky::with_options(n, pattern, None, Some(ordering)).unwrap();
+            assert_eq!(ch.ordering(), ordering);
+            assert_eq!(ch.ordering_costs().len(), 1);
+            let cost = costs.iter().find(|c| c.ordering == ordering).unwrap();
+            assert_eq!((ch.factor_nnz(), ch.factor_flops()), (cost.factor_nnz, cost.flops));
+            // The factor holds at least the matrix's lower triangle.
+            assert!(ch.factor_nnz() >= ch.lower_nnz());
+            ch.factorize(&v).unwrap();
+            let mut x = b.clone();
+            ch.solve_in_place(&mut x).unwrap();
+            // Diagonally dominant (diagonal 360 against 80 off-diagonal entries of ≤ 0.5 per
+            // column): κ < 2, so the solution is good to a few ulps of its entries (≤ 1).
+            for (a, e) in x.iter().zip(&x_true) {
+                approx::assert_abs_diff_eq!(a, e, epsilon = 1e-13);
+            }
+        }
+    }
+
+    #[test]
+    fn small_systems_use_amd_only() {
+        let (cp, ri, _) = tridiagonal(50, 1.0, 0.0);
+        let ch = SparseCholesky::new(50, Pattern { col_ptr: &cp, row_idx: &ri }).unwrap();
+        assert_eq!(ch.ordering(), Ordering::Amd);
+        assert_eq!(ch.ordering_costs().len(), 1);
     }
 
     #[test]

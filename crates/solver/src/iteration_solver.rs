@@ -114,6 +114,11 @@ impl IterationSolver {
         self.path
     }
 
+    /// The Cholesky solver (its ordering, fill and flops), if the method uses one.
+    pub fn cholesky(&self) -> Option<&SparseCholesky> {
+        self.cholesky.as_ref()
+    }
+
     /// Work counts so far.
     pub fn counts(&self) -> SolverCounts {
         self.counts

@@ -17,6 +17,8 @@
 //!   factorizations many times, in-place solves into preallocated scratch, the iteration matrix
 //!   `S = m·M + d·C + k·K` on the shared pattern, and a 1-norm condition estimate.
 //! * [`cholesky`] — sparse supernodal LLᵀ (AMD ordering) of the symmetrised iteration matrix.
+//! * [`ordering`] — nested dissection of the pattern's graph, and the flop count by which the
+//!   Cholesky keeps it or AMD.
 //! * [`iteration_solver`] — the solver the Newton iterations use: Cholesky first, LU for any
 //!   factorization whose matrix is not positive definite, with counts of each path.
 //! * [`integrator`] — the [`Integrator`](integrator::Integrator) trait, the Newmark family
@@ -41,6 +43,7 @@ pub mod cholesky;
 pub mod integrator;
 pub mod iteration_solver;
 pub mod linear;
+pub mod ordering;
 pub mod statics;
 
 mod error;
