@@ -61,6 +61,12 @@ fn condition_coefficients_are_the_integrators_for_energy_dissipation() {
         summary.condition_matrix
     );
     assert!(summary.condition_estimate.is_some_and(|k| k > 1.0), "{:?}", summary.condition_estimate_error);
+    // The factor of that matrix: a small scene compares AMD only, and L holds at least the
+    // matrix's lower triangle.
+    let factor = summary.cholesky.as_ref().expect("the Cholesky factor in the summary");
+    assert_eq!(factor.orderings.len(), 1, "{factor:?}");
+    assert_eq!(factor.orderings[0].ordering, "amd");
+    assert!(factor.orderings[0].factor_nnz >= factor.matrix_lower_nnz && factor.orderings[0].flops > 0.0);
     // Written and read back unchanged.
     summary.write(&options.out).unwrap();
     assert_eq!(RunSummary::read(&options.out.join("summary.json")).unwrap(), summary);
