@@ -10,8 +10,10 @@
 //! * [`ground`]: [`GroundContact`], one [`ancf_assembly::Connector`] per point set against a
 //!   rigid plane, with exact tangents `K = −∂Q/∂e`, `C = −∂Q/∂ė` and the penalty potential for
 //!   energy-conserving integration;
-//! * [`sheet`]: the sheet's plates as contact surfaces ([`PlateSurface`]) and
-//!   [`add_ground_contact`].
+//! * [`self_contact`]: [`SelfContact`], point–surface contact between two plates that share no
+//!   node (closest-point projection, exact tangent through the implicit projection);
+//! * [`sheet`]: the sheet's plates as contact surfaces ([`PlateSurface`]), [`add_ground_contact`]
+//!   and [`add_self_contact`].
 //!
 //! Everything here is a connector on the fixed pattern of [`ancf_assembly::System`]: a model
 //! without contact connectors assembles exactly what it did before.
@@ -20,6 +22,7 @@
 pub mod ground;
 pub mod law;
 pub mod points;
+pub mod self_contact;
 pub mod sheet;
 
 #[cfg(test)]
@@ -28,7 +31,8 @@ mod fd;
 pub use ground::{GroundContact, Plane};
 pub use law::{Friction, NormalLaw, Penalty};
 pub use points::PointSet;
-pub use sheet::{add_ground_contact, AddError, GroundSpec, PlateSurface};
+pub use self_contact::SelfContact;
+pub use sheet::{add_ground_contact, add_self_contact, AddError, GroundSpec, PlateSurface};
 
 /// Errors of contact parameters and point sets.
 #[derive(Debug, thiserror::Error, Clone, PartialEq)]

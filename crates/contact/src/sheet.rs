@@ -3,6 +3,7 @@
 use crate::ground::{GroundContact, Plane};
 use crate::law::{Friction, NormalLaw};
 use crate::points::PointSet;
+use crate::self_contact::SelfContact;
 use crate::ContactError;
 use ancf_assembly::{AssemblyError, Model, SheetMesh, SlotRef};
 use ancf_element::shape::SLOTS;
@@ -73,4 +74,31 @@ pub fn add_ground_contact(
             Ok(model.add_connector(Box::new(con))?)
         })
         .collect()
+}
+
+/// One [`SelfContact`] connector for every pair of plates that share no node (plates that do —
+/// neighbours in a facet and the two sides of a crease — are the crease neighbourhood, left out
+/// so that a crease can close). Returns the connector indices.
+///
+/// The pattern of [`ancf_assembly::System`] is fixed when it is built, so every candidate pair is
+/// in it from the start; at evaluation a pair whose nodal boxes are apart costs one box test.
+/// This is quadratic in the number of plates: meant for folds of tens of plates, not thousands.
+pub fn add_self_contact(
+    model: &mut Model,
+    plates: &[PlateSurface],
+    law: NormalLaw,
+    order: GaussOrder,
+    thickness: f64,
+) -> Result<Vec<usize>, AddError> {
+    let mut added = Vec::new();
+    for (i, a) in plates.iter().enumerate() {
+        for b in &plates[i + 1..] {
+            if a.nodes.iter().any(|n| b.nodes.contains(n)) {
+                continue;
+            }
+            let con = SelfContact::new(a, b, order, thickness, law)?;
+            added.push(model.add_connector(Box::new(con))?);
+        }
+    }
+    Ok(added)
 }
