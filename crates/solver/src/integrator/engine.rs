@@ -74,6 +74,9 @@ pub struct ImplicitIntegrator<S> {
     pub(super) res_diag: Vec<f64>,
     /// Step size the held factorization of S belongs to.
     pub(super) factor_h: Option<f64>,
+    /// Refresh the tangent at the next step's first iteration (modified Newton: the last step
+    /// contracted slowly on its factorization, [`SLOW_STEP_ITERATIONS`](super::newton::SLOW_STEP_ITERATIONS)).
+    pub(super) refresh_next: bool,
     /// Time before the last accepted step, while that step can still be reverted.
     t_prev: Option<f64>,
     pub(super) counters: Counters,
@@ -120,6 +123,7 @@ impl<S: ImplicitScheme> ImplicitIntegrator<S> {
             dq: z(),
             res_diag: z(),
             factor_h: None,
+            refresh_next: false,
             t_prev: None,
             counters: Counters::default(),
         })

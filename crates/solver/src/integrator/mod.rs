@@ -94,7 +94,9 @@
 //!   refreshed (tangent evaluation + factorization) when the contraction rate
 //!   `‖Δq_i‖/‖Δq_{i−1}‖` exceeds `contraction_limit` (default 0.5), after `refresh_after`
 //!   iterations on the same factorization (default 8), when the step size changes, at the first
-//!   iteration of a retried step, and at the start. (A rule that refreshed as soon as the observed
+//!   iteration of a retried step, at the start, and at the first iteration of a step after one
+//!   that took 4 or more iterations on its factorization (`SLOW_STEP_ITERATIONS`: that
+//!   factorization contracts slowly; 27 % fewer iterations on the README main job). (A rule that refreshed as soon as the observed
 //!   rate predicted more iterations than the budget left refreshed at almost every step of the
 //!   Miura-ori — 1002 factorizations in 1059 iterations against 38 — and cost twice the time: an
 //!   iteration on a held factorization costs one residual, a refresh a tangent and a

@@ -14,6 +14,15 @@ use super::{ImplicitIntegrator, ImplicitScheme, NewtonOptions, NewtonStrategy, S
 use crate::linear::{iteration_matrix, IterationCoefficients};
 use crate::{NewtonFailure, SecondOrderSystem};
 
+/// Modified Newton: a step that needed this many iterations on one held factorization has seen
+/// that factorization contract slowly (the stiff membrane and gradient directions of a rotating
+/// sheet change within a step), so the next step refreshes the tangent at its first iteration —
+/// at the predictor, close to its solution — instead of spending the same iterations again.
+/// On the README main job (simple fold, 0.5 s): 23,473 iterations and 1,545 factorizations
+/// without this rule, 17,249 and 2,068 with 4; 5 gives 18,881 and 1,801, 3 and 2 refresh so
+/// often that the tangents cost more than the iterations saved (docs/performance.md).
+pub(crate) const SLOW_STEP_ITERATIONS: usize = 4;
+
 /// Where and how a step of size `h` evaluates and linearises its balance.
 struct StepPoint {
     /// Coefficients of S (without the mean-value `μ` term).
@@ -121,6 +130,12 @@ impl Iteration {
         self.prev_increment = f64::INFINITY;
     }
 
+    /// Whether the converging step took [`SLOW_STEP_ITERATIONS`] or more iterations on its
+    /// last factorization (modified Newton).
+    fn slow_on_held_factorization(&self) -> bool {
+        !self.full && self.iters_on_factor + 1 >= SLOW_STEP_ITERATIONS
+    }
+
     fn converged(&self, options: &NewtonOptions) -> bool {
         self.increment <= options.increment_tolerance && self.residual <= options.residual_tolerance
     }
@@ -171,7 +186,8 @@ impl<S: ImplicitScheme> ImplicitIntegrator<S> {
             shift,
             factor: self.scheme.jacobian_factor(),
         };
-        let mut st = Iteration::new(strategy, self.factor_h != Some(h));
+        let mut st = Iteration::new(strategy, self.factor_h != Some(h) || self.refresh_next);
+        self.refresh_next = false;
         self.scheme.predict(h, &self.now.start(self.t), &mut self.trial.q);
         for it in 1..=self.options.max_iterations {
             let tangent = st.wants_tangent(self.lu.is_factored());
@@ -199,6 +215,7 @@ impl<S: ImplicitScheme> ImplicitIntegrator<S> {
             stats.residual = st.residual;
             stats.increment = st.increment;
             if st.converged(&self.options) {
+                self.refresh_next = st.slow_on_held_factorization();
                 self.finish(h);
                 return Ok(());
             }
