@@ -424,7 +424,6 @@ fn time_table(md: &mut Md, compared: &[(&Problem, usize, Pair)]) {
         ],
         &rows,
     );
-    md.blank();
 }
 
 /// Our integrator settings as the runs report them (summary.json, defaults filled in).

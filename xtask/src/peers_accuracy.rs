@@ -214,7 +214,6 @@ pub(super) fn step_table(md: &mut Md, steps: &Steps) {
             format!("{}: ours {}, Exudyn's solve {}", p.what, fmt_s(r.ours.wall), fmt_s(r.theirs.get("solve_s")))
         })
         .collect();
-    md.blank();
     md.line(&format!("The references at {REFERENCE_STEP_MS} ms took {}.", references.join("; ")));
     md.blank();
 }
