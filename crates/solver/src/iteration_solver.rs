@@ -7,11 +7,19 @@
 //! pivot is not positive — statics past a limit point, a snap-through, a large step that lets
 //! geometric softening win — that factorization is redone as a sparse LU of the full matrix
 //! (built on first need, then reused), and the fallback is counted ([`SolverCounts`]) so
-//! `summary.json` can report it. The next factorization tries Cholesky again.
+//! `summary.json` can report it. A matrix whose skew part is larger than [`SKEW_LIMIT`] of its
+//! largest entry (regularised friction, follower loads) is redone as LU too: Newton with the
+//! symmetric part of such a matrix converges only linearly. The rate stiffness of crease
+//! dampers (a relative skew of ~1e-12) stays on the Cholesky path. The next factorization tries
+//! Cholesky again.
 
 use crate::cholesky::SparseCholesky;
 use crate::linear::{check_values, inverse_norm1_estimate, norm1, FactorizationKind, SparseLu};
 use crate::{Pattern, SolverError};
+
+/// Largest relative skew `max |S_ij − S_ji| / max |S_ij|` that the Cholesky path accepts; above
+/// it the factorization is redone as LU of the full matrix and counted as an LU fallback.
+pub const SKEW_LIMIT: f64 = 1e-6;
 
 /// How the iteration matrix is factorized.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -161,6 +169,7 @@ impl IterationSolver {
             let result = ch.factorize(values);
             self.max_skew = self.max_skew.max(ch.last_relative_skew());
             match result {
+                Ok(()) if ch.last_relative_skew() > SKEW_LIMIT => self.counts.lu_fallbacks += 1,
                 Ok(()) => {
                     self.counts.cholesky += 1;
                     self.path = Some(FactorPath::Cholesky);
@@ -276,9 +285,21 @@ mod tests {
     }
 
     #[test]
+    fn large_skew_falls_back_to_exact_lu() {
+        // A definite matrix with a skew part of 0.4 / 5 of its largest entry: LU solves A itself.
+        let (solver, x, x_true) = solve(FactorizationMethod::Cholesky, 5.0, 0.4);
+        assert_eq!(solver.path(), Some(FactorPath::Lu));
+        assert_eq!(solver.counts().lu_fallbacks, 1);
+        for i in 0..3 {
+            approx::assert_abs_diff_eq!(x[i], x_true[i], epsilon = 1e-13);
+        }
+    }
+
+    #[test]
     fn nonsymmetric_definite_solves_the_symmetric_part() {
-        // Cholesky solves ½(A + Aᵀ) x = b: not A's solution, which is what Newton tolerates.
-        let skew = 0.4;
+        // Below SKEW_LIMIT, Cholesky solves ½(A + Aᵀ) x = b: not A's solution, which is what
+        // Newton tolerates.
+        let skew = 0.5 * SKEW_LIMIT;
         let (solver, x, x_true) = solve(FactorizationMethod::Cholesky, 5.0, skew);
         assert_eq!(solver.path(), Some(FactorPath::Cholesky));
         let (_, _, mut sym) = matrix(5.0, 0.0);
