@@ -2,7 +2,7 @@
 //!
 //! * `ci` — the checks CI runs: `cargo fmt --check`, `cargo clippy --all-targets -- -D warnings`,
 //!   and the test suite.
-//! * `validate [--quick] [--update-references]` — the paper's validation cases through the
+//! * `validate [--quick] [--update-references] [--only fold]` — the paper's validation cases through the
 //!   `origami` CLI: figures in `validation/figures/` and `docs/validation.md`; `--quick` runs coarse
 //!   meshes over short spans and compares them with `validation/reference/` (exit 1 on drift);
 //!   `--update-references` regenerates those references.
@@ -40,7 +40,7 @@ mod validate;
 mod workprec;
 
 const USAGE: &str =
-    "usage: cargo xtask ci | validate [--quick] [--update-references] | work-precision [--quick] | stress | fuzz \
+    "usage: cargo xtask ci | validate [--quick] [--update-references] [--only fold] | work-precision [--quick] | stress | fuzz \
      [--inputs N] [--seed S] [--threads T] [--replay FILE] | speed [--baseline REV [--baseline-bin PATH]] [--quick] \
      | peers [--quick] [--steps]";
 
@@ -79,10 +79,15 @@ fn main() -> ExitCode {
                 ExitCode::FAILURE
             }
         }
-        Some("validate") if known(&["--quick", "--update-references"]) => finish(validate::main(validate::Options {
-            quick: flags.contains(&"--quick"),
-            update_references: flags.contains(&"--update-references"),
-        })),
+        Some("validate")
+            if known(&["--quick", "--update-references", "--only", "fold"]) && validate::only_ok(&flags) =>
+        {
+            finish(validate::main(validate::Options {
+                quick: flags.contains(&"--quick"),
+                update_references: flags.contains(&"--update-references"),
+                only_fold: flags.contains(&"--only"),
+            }))
+        }
         Some("work-precision") if known(&["--quick"]) => {
             finish(workprec::main(workprec::Options { quick: flags.contains(&"--quick") }))
         }

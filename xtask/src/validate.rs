@@ -1,4 +1,6 @@
-//! `cargo xtask validate [--quick] [--update-references]`: the paper's validation cases.
+//! `cargo xtask validate [--quick] [--update-references] [--only fold]`: the paper's validation
+//! cases. `--only fold` runs only the FOLD scenes' full figures and sections
+//! ([`crate::fold_validation::only`]) and puts them in place of those of docs/validation.md.
 
 use crate::data::{self, Table};
 use crate::numerics::{self, compare, Difference, Pendulum};
@@ -12,6 +14,20 @@ use toml::Value;
 pub struct Options {
     pub quick: bool,
     pub update_references: bool,
+    /// `--only fold`: the FOLD sections of the full run only.
+    pub only_fold: bool,
+}
+
+/// `--only` comes with `fold` right after it (the one filter there is), `fold` only there, and
+/// neither with `--quick` or `--update-references`.
+pub fn only_ok(flags: &[&str]) -> bool {
+    let at = flags.iter().position(|f| *f == "--only");
+    let fold = flags.iter().position(|f| *f == "fold");
+    match (at, fold) {
+        (None, None) => true,
+        (Some(a), Some(f)) => f == a + 1 && flags.len() == 2,
+        _ => false,
+    }
 }
 
 /// RK4 step of the pendulum reference (s).
@@ -621,6 +637,9 @@ pub fn main(opts: Options) -> Result<bool, String> {
     let bin = runner::build_cli()?;
     let work = runner::target_dir().join("xtask-work").join(if opts.quick { "validate-quick" } else { "validate" });
     let mut runner = Runner::new(bin, work)?;
+    if opts.only_fold {
+        return crate::fold_validation::only(&mut runner, start);
+    }
     if opts.quick || opts.update_references {
         let ok = quick(&mut runner, opts.update_references)?;
         println!(

@@ -45,6 +45,8 @@ struct Expected {
     max_degree: usize,
     /// Bounding-box diagonal in file units.
     diagonal: f64,
+    /// Largest bounding-box side in file units.
+    extent: f64,
     /// Metres per file unit from `frame_unit` (`None`: absent or `"unit"`, the scene needs `unit`).
     unit: Option<f64>,
 }
@@ -67,6 +69,7 @@ fn expected(path: &Path) -> Expected {
         x.clone().fold(f64::MIN, f64::max) - x.fold(f64::MAX, f64::min)
     };
     let diagonal = (0..dims).map(|k| extent(k).powi(2)).sum::<f64>().sqrt();
+    let largest = (0..dims).map(extent).fold(0.0, f64::max);
     let unit = match v.get("frame_unit").and_then(Value::as_str) {
         Some("m") => Some(1.0),
         Some("cm") => Some(1e-2),
@@ -80,6 +83,7 @@ fn expected(path: &Path) -> Expected {
         creases,
         max_degree: degree.into_iter().max().unwrap(),
         diagonal,
+        extent: largest,
         unit,
     }
 }
@@ -157,7 +161,8 @@ fn new_fold_prints_a_documented_scene_that_passes_check() {
         // A sensible element size: between 1/60 and 1/2 of the sheet diagonal.
         let size = pattern["element_size"].as_str().unwrap();
         let size_mm: f64 = size.strip_suffix(" mm").unwrap_or_else(|| panic!("{name}: {size}")).parse().unwrap();
-        let diagonal_mm = e.diagonal * e.unit.unwrap_or(1e-3) * 1e3;
+        let unit = e.unit.unwrap_or_else(|| assumed_unit(&name, &text, pattern, &e));
+        let diagonal_mm = e.diagonal * unit * 1e3;
         let ratio = diagonal_mm / size_mm;
         assert!((2.0..=60.0).contains(&ratio), "{name}: element size {size} for a {diagonal_mm} mm diagonal");
         // A step well below the duration.
@@ -174,6 +179,20 @@ fn new_fold_prints_a_documented_scene_that_passes_check() {
         println!("{name}: element size {size}, {}", report.lines().find(|l| l.starts_with("DOF")).unwrap_or(""));
     }
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// A file without a length unit: `unit` makes the sheet's largest extent about 100 mm (71 to 141
+/// mm: the nearest of 1, 2, 2.5, 5 × 10^k), says so in a CHECK comment; metres per file unit.
+fn assumed_unit(name: &str, text: &str, pattern: &toml::Table, e: &Expected) -> f64 {
+    let given = pattern["unit"].as_str().unwrap();
+    let mm: f64 = given.strip_suffix(" mm").unwrap_or_else(|| panic!("{name}: unit {given}")).parse().unwrap();
+    let mantissa = mm / 10f64.powf(mm.log10().floor());
+    assert!([1.0, 2.0, 2.5, 5.0].iter().any(|m| (mantissa - m).abs() < 1e-9), "{name}: unit {given} is not readable");
+    let size_mm = e.extent * mm;
+    assert!((70.0..=142.0).contains(&size_mm), "{name}: unit {given} makes the sheet {size_mm} mm");
+    let line = text.lines().find(|l| l.starts_with("unit = ")).unwrap();
+    assert!(line.contains("CHECK") && line.contains("largest extent"), "{name}: {line}");
+    mm * 1e-3
 }
 
 /// A minimal scene for `path` with `reference`, at element size diagonal / 20.

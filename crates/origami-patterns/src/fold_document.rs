@@ -114,7 +114,7 @@ fn on_line(p: [f64; 2], a: [f64; 2], b: [f64; 2], tol: f64) -> bool {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use crate::fold_mesh::{fold_angle_reference, folded_reference};
     use crate::{miura_ori, simple_fold, MiuraParameters, SimpleFoldState};
     use fold_format::{Assignment, Fold};
@@ -164,7 +164,7 @@ mod tests {
     }
 
     /// The same FOLD edges and faces with the flat coordinates (2D), for `fold_angle_reference`.
-    fn flat_pattern_of(p: &crate::Pattern, folded: &fold_format::Frame) -> fold_format::Frame {
+    pub(crate) fn flat_pattern_of(p: &crate::Pattern, folded: &fold_format::Frame) -> fold_format::Frame {
         let mut flat = vec![[0.0; 2]; folded.vertices().len()];
         for (f, facet) in p.facets.iter().enumerate() {
             let inverse = facet.placement.rotation.transpose();

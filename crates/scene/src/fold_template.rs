@@ -10,8 +10,10 @@ use std::path::Path;
 
 /// Fill `skeleton` (placeholders `{{file}}`, `{{file_name}}`, `{{title}}`, `{{summary}}`,
 /// `{{reference}}`, `{{element_size}}`, `{{elements}}`, `{{unit_line}}`, `{{support}}`,
-/// `{{support_text}}`, `{{gravity}}`) for the FOLD file `fold_file` (frame 0). The scene names the
-/// file as given. The reference is flat unless the file is a 3D folded form; the element size is
+/// `{{support_text}}`, `{{gravity}}`, `{{time_step}}`, `{{duration}}`) for the FOLD file `fold_file`
+/// (frame 0). The scene names the file as given. A file without a length unit (`frame_unit`
+/// absent or `"unit"`) gets `unit` from [`readable_unit`] (its sheet about 100 mm) with a CHECK
+/// comment; the time step follows the sheet's size ([`time_step_ms`]). The reference is flat unless the file is a 3D folded form; the element size is
 /// the sheet diagonal / 20 rounded to two digits, coarsened until the mesh fits [`crate::MAX_ELEMENTS`].
 /// The result is checked with [`crate::parse_in`] from the current directory (where a relative
 /// `fold_file` is).
@@ -21,13 +23,20 @@ pub fn fold_template(skeleton: &str, fold_file: &Path) -> Result<String> {
     let frame = Fold::from_path(fold_file).and_then(|f| f.frame(0)).map_err(|e| io(&e))?;
     let (unit, unit_line) = match frame.metres_per_unit() {
         Some(m) => (m, format!("# unit: the file's frame_unit \"{}\" ({m} m)", frame.unit().as_str())),
-        None => (
-            1e-3,
-            format!(
-                "unit = \"1 mm\"                    # the file's frame_unit is \"{}\": CHECK the length of one file unit",
-                frame.unit().as_str()
-            ),
-        ),
+        None => {
+            let extent = largest_extent(frame.vertices());
+            let unit = readable_unit(extent);
+            let text = format!("{} mm", short(unit * 1e3));
+            let line = format!(
+                "unit = {:<28}# CHECK: the file's frame_unit is \"{}\" (no length); assumed so that the sheet's \
+                 largest extent, {} file units, is {} mm",
+                format!("\"{text}\""),
+                frame.unit().as_str(),
+                short(extent),
+                short(extent * unit * 1e3)
+            );
+            (unit, line)
+        }
     };
     let (reference, positions) = match fold_mesh::flat_reference(&frame, &shown) {
         Ok(x) => (FoldReference::Flat, x),
@@ -38,6 +47,7 @@ pub fn fold_template(skeleton: &str, fold_file: &Path) -> Result<String> {
     };
     let positions: Vec<[f64; 3]> = positions.iter().map(|p| p.map(|x| x * unit)).collect();
     let (size_mm, elements) = element_size(&frame, &positions, &shown, unit)?;
+    let step_ms = time_step_ms(largest_extent(&positions));
     let support = central_face(&frame);
     let g = gravity(&frame, reference);
     let summary: String =
@@ -56,6 +66,8 @@ pub fn fold_template(skeleton: &str, fold_file: &Path) -> Result<String> {
         ("{{support}}", format!("face-{support}")),
         ("{{support_text}}", format!("its central face {support}")),
         ("{{gravity}}", format!("[{}]", g.join(", "))),
+        ("{{time_step}}", format!("{} ms", short(step_ms))),
+        ("{{duration}}", format!("{} s", short(STEPS * step_ms * 1e-3))),
     ];
     let mut text = skeleton.to_string();
     for (key, value) in fields {
@@ -85,6 +97,49 @@ fn element_size(frame: &Frame, positions: &[[f64; 3]], shown: &str, unit: f64) -
     }
     let elements = elements.ok_or_else(|| io(&"no element size keeps the mesh within MAX_ELEMENTS"))?;
     Ok((size_mm, elements))
+}
+
+/// Sheet size the unit of a file without a length unit is chosen for (m).
+pub const TARGET_SHEET_SIZE: f64 = 0.1;
+/// Steps of the template's run.
+const STEPS: f64 = 200.0;
+
+/// Largest side of the bounding box of `points`.
+fn largest_extent(points: &[[f64; 3]]) -> f64 {
+    (0..3)
+        .map(|k| {
+            let (lo, hi) = points.iter().fold((f64::MAX, f64::MIN), |(lo, hi), p| (lo.min(p[k]), hi.max(p[k])));
+            hi - lo
+        })
+        .fold(0.0, f64::max)
+}
+
+/// Metres per file unit for a sheet whose largest extent is `extent` file units: the value of
+/// the 1–2–2.5–5 series nearest (in ratio) to the one that makes it [`TARGET_SHEET_SIZE`], so the
+/// sheet comes out between 71 and 141 mm and the unit reads as "0.25 mm" or "100 mm".
+pub fn readable_unit(extent: f64) -> f64 {
+    if !(extent.is_finite() && extent > 0.0) {
+        return 1e-3;
+    }
+    let ideal = TARGET_SHEET_SIZE / extent;
+    let decade = 10f64.powi(ideal.log10().floor() as i32);
+    [1.0, 2.0, 2.5, 5.0, 10.0]
+        .iter()
+        .map(|m| m * decade)
+        .min_by(|a, b| (a / ideal).ln().abs().total_cmp(&(b / ideal).ln().abs()))
+        .map_or(ideal, |u| format!("{u:.3e}").parse().unwrap_or(u))
+}
+
+/// Time step (ms) of the template for a sheet of largest extent `size` (m): 0.5 ms for 100 mm,
+/// scaled with √size (the time a flap takes to swing under gravity goes as √(size / g)), two
+/// significant digits. The run is [`STEPS`] steps.
+fn time_step_ms(size: f64) -> f64 {
+    two_digits(0.5 * (size / TARGET_SHEET_SIZE).sqrt())
+}
+
+/// Six significant digits, without float noise.
+fn short(x: f64) -> String {
+    format!("{x:.5e}").parse::<f64>().map_or_else(|_| x.to_string(), |v| v.to_string())
 }
 
 /// Gravity (9.81 m/s²) along the sheet normal, its largest component pointing down: the three

@@ -76,7 +76,7 @@ pub use build::{
     ResolvedProbe, RunSettings, SceneMomentLaw, FOLDED_SHARING_TOLERANCE,
 };
 pub use error::{Result, SceneError};
-pub use fold_template::fold_template;
+pub use fold_template::{fold_template, readable_unit};
 /// The Miura-ori facet inclination and its inverse live with the Miura-ori geometry.
 pub use origami_patterns::{miura_facet_inclination, miura_height_from_inclination};
 pub use overrides::{apply_overrides, parse_with_overrides, Overridden};

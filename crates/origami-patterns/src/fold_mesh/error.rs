@@ -107,6 +107,66 @@ pub enum FoldMeshError {
         /// The tolerance (file units).
         limit: f64,
     },
+    /// `rigid_fold`: the driving crease or its angle cannot drive a rigid folding.
+    #[error("pattern.file = {file:?}: rigid_fold: edge {edge} {reason}")]
+    RigidFoldDriver {
+        /// The file as named in the scene.
+        file: String,
+        /// The driver edge (frame index).
+        edge: usize,
+        /// What is wrong.
+        reason: String,
+    },
+    /// `rigid_fold`: more unknown fold angles than the dense kinematics solve takes.
+    #[error(
+        "pattern.file = {file:?}: rigid_fold: {creases} M/V creases in vertex loops, more than the {limit} the \
+         dense kinematics solve takes"
+    )]
+    RigidFoldTooLarge {
+        /// The file as named in the scene.
+        file: String,
+        /// Unknown fold angles.
+        creases: usize,
+        /// [`super::MAX_RIGID_FOLD_CREASES`].
+        limit: usize,
+    },
+    /// `rigid_fold`: no rigid folding reaches the driver's angle: a vertex loop stays open.
+    #[error(
+        "pattern.file = {file:?}: rigid_fold: not rigidly foldable: the faces around vertex {vertex} do not close \
+         (residual {residual:.3e} rad) with the driver at {tried:.4}° (closed up to {reached:.4}°); a rigid folding \
+         keeps every face plane, so this pattern must bend its faces to fold (or its assignments admit no folding)"
+    )]
+    NotRigidlyFoldable {
+        /// The file as named in the scene.
+        file: String,
+        /// The vertex whose loop is furthest from closing.
+        vertex: usize,
+        /// Its closure residual |r_v| (radians).
+        residual: f64,
+        /// The last driver angle that closed (degrees).
+        reached: f64,
+        /// The driver angle that did not (degrees).
+        tried: f64,
+    },
+    /// `rigid_fold`: the rigid folding the driver reaches folds a crease against its assignment.
+    #[error(
+        "pattern.file = {file:?}: rigid_fold: not rigidly foldable with these assignments: edge {edge} (vertices \
+         {}–{}) folds {angle:.4}° against its assignment with the driver at {at:.4}° (valley +, mountain −)",
+        vertices[0],
+        vertices[1]
+    )]
+    RigidFoldSign {
+        /// The file as named in the scene.
+        file: String,
+        /// The crease (frame index).
+        edge: usize,
+        /// Its two vertices.
+        vertices: [usize; 2],
+        /// Its fold angle (degrees).
+        angle: f64,
+        /// The driver angle (degrees).
+        at: f64,
+    },
     /// `reference = "flat"`: the vertices do not span a plane (all on a line).
     #[error("pattern.file = {file:?}: the vertices do not span a plane")]
     NoPlane {

@@ -3,7 +3,8 @@
 //! [`mesh_frame`] takes a [`Frame`] and one 3D reference position per FOLD vertex (already in its
 //! stress-free planar reference: [`flat_reference`] projects the sheet onto its best-fit plane,
 //! [`folded_reference`] each face onto its own plane, [`fold_angle_reference`] folds the flat sheet
-//! rigidly by `edges_foldAngle`) and returns a [`FoldMesh`]: nodes with their
+//! rigidly by `edges_foldAngle`, [`rigid_fold_reference`] by the fold angles of a rigid-folding
+//! kinematics solve driven by one crease) and returns a [`FoldMesh`]: nodes with their
 //! provenance, quads with their face, the nodes along every FOLD edge side by side, and the scene's
 //! node sets. It is pure geometry: no DOF, element or crease connector is built here.
 //!
@@ -69,6 +70,7 @@ mod divisions;
 mod ear_clip;
 mod error;
 mod geometry;
+mod kinematics;
 mod reference;
 mod rigid_fold;
 mod split;
@@ -76,8 +78,14 @@ mod split;
 mod tests;
 
 pub use error::{FaceProblem, FoldMeshError};
+pub use kinematics::{
+    rigid_fold_angles, rigid_fold_reference, RigidFoldDriver, CLOSURE_RESIDUAL, MAX_RIGID_FOLD_CREASES, MAX_STEP_DEG,
+    MIN_STEP_DEG, SIGN_TOLERANCE,
+};
 pub use reference::{flat_reference, folded_reference};
-pub use rigid_fold::{edge_fold_angle, fold_angle_reference, Placement, RigidFolding, CLOSURE_TOLERANCE};
+pub use rigid_fold::{
+    edge_fold_angle, fold_angle_reference, fold_by_angles, Placement, RigidFolding, CLOSURE_TOLERANCE,
+};
 
 use build::Builder;
 use fold_format::{Assignment, Frame};

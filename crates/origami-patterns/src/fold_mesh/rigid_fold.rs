@@ -59,6 +59,8 @@ impl Placement {
 /// The rigidly folded frame.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RigidFolding {
+    /// Fold angle of every edge (radians, valley positive) it was folded by.
+    pub fold_angles: Vec<f64>,
     /// Folded position of every vertex (the mean of its faces' placements; a vertex of no face
     /// keeps its flat position).
     pub positions: Vec<[f64; 3]>,
@@ -71,16 +73,23 @@ pub struct RigidFolding {
 /// Fold `frame` rigidly by its `edges_foldAngle` (see the module docs). `file` names the file in
 /// messages.
 pub fn fold_angle_reference(frame: &Frame, file: &str) -> Result<RigidFolding, FoldMeshError> {
+    let angles: Vec<f64> = (0..frame.edges().len()).map(|e| edge_fold_angle(frame, e)).collect();
+    fold_by_angles(frame, file, angles)
+}
+
+/// Fold `frame` rigidly by `angles` (one per edge, radians, valley positive; see the module docs
+/// for what closes): the common part of [`fold_angle_reference`] and
+/// [`super::rigid_fold_reference`].
+pub fn fold_by_angles(frame: &Frame, file: &str, angles: Vec<f64>) -> Result<RigidFolding, FoldMeshError> {
     let flat = flat_reference(frame, file)?;
-    let top = frame.sheet_plane().ok_or_else(|| FoldMeshError::NoPlane { file: file.into() })?;
-    let top = Vector3::from(top.normal);
-    let (placements, untried) = spanning_tree(frame, &flat, &top);
+    let top = sheet_top(frame, file)?;
+    let (placements, untried) = spanning_tree(frame, &flat, &top, &angles);
     let limit = CLOSURE_TOLERANCE * frame.diagonal();
     let open =
         |vertex, faces, edge, gap| FoldMeshError::FoldAnglesOpen { file: file.into(), vertex, faces, edge, gap, limit };
     let positions = vertex_positions(frame, &flat, &placements, limit).map_err(|(v, f, gap)| open(v, f, None, gap))?;
     for (e, f, g) in untried {
-        let across = placements[f].then_local(&hinge(frame, &flat, &top, e, g));
+        let across = placements[f].then_local(&hinge(frame, &flat, &top, e, g, angles[e]));
         for &v in &frame.faces()[g] {
             let gap = distance(across.apply(flat[v]), placements[g].apply(flat[v]));
             if gap > limit || gap.is_nan() {
@@ -88,7 +97,13 @@ pub fn fold_angle_reference(frame: &Frame, file: &str) -> Result<RigidFolding, F
             }
         }
     }
-    Ok(RigidFolding { positions, placements, flat })
+    Ok(RigidFolding { fold_angles: angles, positions, placements, flat })
+}
+
+/// The flat sheet's top side: the normal of [`Frame::sheet_plane`].
+pub(super) fn sheet_top(frame: &Frame, file: &str) -> Result<Vector3<f64>, FoldMeshError> {
+    let top = frame.sheet_plane().ok_or_else(|| FoldMeshError::NoPlane { file: file.into() })?;
+    Ok(Vector3::from(top.normal))
 }
 
 /// Fold angle (radians) an edge turns by: `edges_foldAngle` for M and V (0 when missing), 0 for
@@ -103,7 +118,12 @@ pub fn edge_fold_angle(frame: &Frame, e: usize) -> f64 {
 
 /// Placements breadth-first from the lowest face of every piece, and the edges between two
 /// faces the tree did not cross `(edge, placed face, other face)`.
-fn spanning_tree(frame: &Frame, flat: &[[f64; 3]], top: &Vector3<f64>) -> (Vec<Placement>, Vec<(usize, usize, usize)>) {
+fn spanning_tree(
+    frame: &Frame,
+    flat: &[[f64; 3]],
+    top: &Vector3<f64>,
+    angles: &[f64],
+) -> (Vec<Placement>, Vec<(usize, usize, usize)>) {
     let n = frame.faces().len();
     let topology = frame.topology();
     let mut placements: Vec<Option<Placement>> = vec![None; n];
@@ -124,7 +144,7 @@ fn spanning_tree(frame: &Frame, flat: &[[f64; 3]], top: &Vector3<f64>) -> (Vec<P
                 }
                 let g = if faces[0].face == f { faces[1].face } else { faces[0].face };
                 if placements[g].is_none() {
-                    placements[g] = Some(here.then_local(&hinge(frame, flat, top, e, g)));
+                    placements[g] = Some(here.then_local(&hinge(frame, flat, top, e, g, angles[e])));
                     tree_edge[g] = e;
                     queue.push_back(g);
                 } else if tree_edge[g] != e && tree_edge[f] != e && f < g {
@@ -136,9 +156,23 @@ fn spanning_tree(frame: &Frame, flat: &[[f64; 3]], top: &Vector3<f64>) -> (Vec<P
     (placements.into_iter().map(|p| p.expect("every face is placed")).collect(), untried)
 }
 
-/// The flat-space rotation about edge `e` by its fold angle that turns face `g` (on one side of
-/// it) into place relative to the face on the other side.
-fn hinge(frame: &Frame, flat: &[[f64; 3]], top: &Vector3<f64>, e: usize, g: usize) -> Placement {
+/// The flat-space rotation about edge `e` by `angle` that turns face `g` (on one side of it) into
+/// place relative to the face on the other side.
+fn hinge(frame: &Frame, flat: &[[f64; 3]], top: &Vector3<f64>, e: usize, g: usize, angle: f64) -> Placement {
+    let (a, axis) = hinge_axis(frame, flat, top, e, g);
+    let rotation = Rotation3::from_axis_angle(&axis, angle).into_inner();
+    Placement { rotation, translation: a - rotation * a }
+}
+
+/// A point of edge `e` (its first vertex along face `g`'s side) and the axis a positive (valley)
+/// fold angle turns face `g` about, relative to the face on the other side of `e`.
+pub(super) fn hinge_axis(
+    frame: &Frame,
+    flat: &[[f64; 3]],
+    top: &Vector3<f64>,
+    e: usize,
+    g: usize,
+) -> (Vector3<f64>, Unit<Vector3<f64>>) {
     let topology = frame.topology();
     let side = topology.edge_faces(e).iter().find(|s| s.face == g).expect("g is a face of e");
     let face = &frame.faces()[g];
@@ -148,9 +182,7 @@ fn hinge(frame: &Frame, flat: &[[f64; 3]], top: &Vector3<f64>, e: usize, g: usiz
     // g lies on the left of its own side (about its own normal): towards g is ±top × along.
     let orientation = newell(face, flat).dot(top).signum();
     let into_g = top.cross(&along) * orientation;
-    let axis = Unit::new_normalize(into_g.cross(top));
-    let rotation = Rotation3::from_axis_angle(&axis, edge_fold_angle(frame, e)).into_inner();
-    Placement { rotation, translation: a - rotation * a }
+    (a, Unit::new_normalize(into_g.cross(top)))
 }
 
 /// Every vertex's position from each face that has it: the mean, or `(vertex, faces, gap)` of the

@@ -3,7 +3,7 @@
 //! This file holds the validated type; its reader is `spec/pattern/fold.rs`.
 
 use fold_format::{Assignment, Frame, InputDimension, Summary};
-use origami_patterns::fold_mesh::{FoldMesh, Placement};
+use origami_patterns::fold_mesh::{FoldMesh, Placement, RigidFoldDriver};
 use std::path::PathBuf;
 
 /// Which geometry of the FOLD frame is stress-free (`pattern.reference`).
@@ -39,6 +39,9 @@ pub struct FoldPattern {
     pub frame_index: usize,
     /// The stress-free reference.
     pub reference: FoldReference,
+    /// `pattern.rigid_fold`: the crease (frame edge) and angle that drove the kinematics solve
+    /// giving a `fold-angles` reference its fold angles; `None`: the file's `edges_foldAngle`.
+    pub rigid_fold: Option<RigidFoldDriver>,
     /// Largest element side along a FOLD edge (m).
     pub element_size: f64,
     /// Length of one file unit (m): `pattern.unit`, else the frame's `frame_unit`.
@@ -114,8 +117,11 @@ impl FoldPattern {
         let creases = [Assignment::Mountain, Assignment::Valley, Assignment::Flat, Assignment::Unassigned];
         let crease_total: usize = creases.iter().map(|&a| count(a)).sum();
         let crease_text: Vec<String> = creases.iter().map(|&a| format!("{} {}", count(a), a.letter())).collect();
+        let rigid = self
+            .rigid_fold
+            .map_or(String::new(), |d| format!(" (rigid fold: edge {} at {}°)", d.edge, short(d.angle.to_degrees())));
         let mut text = format!(
-            "pattern: FOLD {}, frame {}, reference {}, 1 file unit = {} m, element size {} m\n",
+            "pattern: FOLD {}, frame {}, reference {}{rigid}, 1 file unit = {} m, element size {} m\n",
             self.file.display(),
             self.frame_index,
             self.reference.as_str(),

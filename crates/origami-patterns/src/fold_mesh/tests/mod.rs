@@ -1,6 +1,7 @@
 //! Tests of the FOLD face mesher: the invariants every mesh must keep ([`check`]), small shapes,
 //! rejections, the reference FOLD files and random convex polygons.
 
+mod kinematics;
 mod properties;
 mod reference_files;
 mod rejections;

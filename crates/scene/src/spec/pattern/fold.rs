@@ -8,11 +8,11 @@ use crate::spec::cursor::Cx;
 use crate::spec::{FoldPattern, FoldReference, PatternSpec, MAX_ELEMENTS};
 use crate::units::Dimension;
 use fold_format::{Fold, FoldError, Frame};
-use origami_patterns::fold_mesh::{self, FoldMesh, FoldMeshError, Placement};
+use origami_patterns::fold_mesh::{self, FoldMesh, FoldMeshError, Placement, RigidFoldDriver};
 use std::sync::Arc;
 
 /// The keys of a FOLD pattern besides `kind`.
-pub(crate) const KEYS: &[&str] = &["file", "frame", "reference", "element_size", "unit"];
+pub(crate) const KEYS: &[&str] = &["file", "frame", "reference", "element_size", "unit", "rigid_fold"];
 
 /// The quads of the mesh.
 pub(crate) fn element_count(spec: &PatternSpec) -> u64 {
@@ -54,6 +54,8 @@ pub(crate) fn read(cx: &Cx, t: &PatternTable) -> Result<PatternSpec> {
         },
     };
 
+    let rigid_fold = super::fold_rigid::read(cx, t, &frame, reference)?;
+
     let metres_per_unit = match (t.get("unit"), frame.metres_per_unit()) {
         (Some(v), _) => cx.positive("pattern.unit", v, Dimension::LENGTH)?,
         (None, Some(m)) => m,
@@ -73,12 +75,14 @@ pub(crate) fn read(cx: &Cx, t: &PatternTable) -> Result<PatternSpec> {
     let element_size = cx.positive("pattern.element_size", size_v, Dimension::LENGTH)?;
     let size_line = cx.line(size_v);
 
-    let (positions, placements) = reference_geometry(cx, t, &frame, reference, metres_per_unit, &shown, &bad_file)?;
+    let (positions, placements) =
+        reference_geometry(cx, t, &frame, (reference, rigid_fold), metres_per_unit, &shown, &bad_file)?;
     let mesh = mesh(cx, &frame, &positions, (element_size, size_line), &shown, &bad_file)?;
     Ok(PatternSpec::Fold(Arc::new(FoldPattern {
         file,
         frame_index,
         reference,
+        rigid_fold,
         element_size,
         metres_per_unit,
         frame,
@@ -93,12 +97,13 @@ type BadFile<'a> = dyn Fn(&dyn std::fmt::Display) -> SceneError + 'a;
 /// Vertex positions (m) of the stress-free reference, and for `"fold-angles"` every face's placement.
 type Reference = (Vec<[f64; 3]>, Option<Vec<Placement>>);
 
-/// The stress-free vertex positions in metres (and, for `"fold-angles"`, every face's placement).
+/// The stress-free vertex positions in metres (and, for `"fold-angles"`, every face's placement:
+/// folded by `edges_foldAngle`, or by the kinematics solve of `rigid_fold` when it is given).
 fn reference_geometry(
     cx: &Cx,
     t: &PatternTable,
     frame: &Frame,
-    reference: FoldReference,
+    (reference, rigid_fold): (FoldReference, Option<RigidFoldDriver>),
     metres_per_unit: f64,
     shown: &str,
     bad_file: &BadFile,
@@ -107,23 +112,32 @@ fn reference_geometry(
     let (positions, placements) = match reference {
         FoldReference::Flat => (fold_mesh::flat_reference(frame, shown), None),
         FoldReference::Folded => (fold_mesh::folded_reference(frame, shown), None),
-        FoldReference::FoldAngles => match fold_mesh::fold_angle_reference(frame, shown) {
+        FoldReference::FoldAngles => match rigid_fold.map_or_else(
+            || fold_mesh::fold_angle_reference(frame, shown),
+            |driver| fold_mesh::rigid_fold_reference(frame, shown, driver),
+        ) {
             Ok(folding) => (Ok(folding.positions), Some(folding.placements)),
             Err(e) => (Err(e), None),
         },
     };
     let reference_line = t.get("reference").as_ref().map_or(line, |v| cx.line(v));
-    let positions = positions.map_err(|e| match e {
-        FoldMeshError::NotFlat { .. } => cx.invalid(
-            "pattern.reference",
-            reference_line,
-            match reference {
-                FoldReference::FoldAngles => format!("{e} (\"fold-angles\" folds a flat crease pattern)"),
-                _ => format!("{e} (a folded form needs reference = \"folded\")"),
-            },
-        ),
-        FoldMeshError::FoldAnglesOpen { .. } => cx.invalid("pattern.reference", reference_line, e.to_string()),
-        e => bad_file(&e),
+    let rigid_line = t.get("rigid_fold").as_ref().map_or(line, |v| cx.line(v));
+    let positions = positions.map_err(|e| {
+        if let Some(rigid) = super::fold_rigid::error(cx, rigid_line, &e) {
+            return rigid;
+        }
+        match e {
+            FoldMeshError::NotFlat { .. } => cx.invalid(
+                "pattern.reference",
+                reference_line,
+                match reference {
+                    FoldReference::FoldAngles => format!("{e} (\"fold-angles\" folds a flat crease pattern)"),
+                    _ => format!("{e} (a folded form needs reference = \"folded\")"),
+                },
+            ),
+            FoldMeshError::FoldAnglesOpen { .. } => cx.invalid("pattern.reference", reference_line, e.to_string()),
+            e => bad_file(&e),
+        }
     })?;
     let positions: Vec<[f64; 3]> = positions.iter().map(|p| p.map(|x| x * metres_per_unit)).collect();
     let placements = placements.map(|list| list.iter().map(|p| p.scaled(metres_per_unit)).collect());

@@ -4,6 +4,7 @@
 //! a key of another kind by [`read`], both naming the key and its line.
 
 pub(crate) mod fold;
+pub(crate) mod fold_rigid;
 pub(crate) mod miura_ori;
 pub(crate) mod plate;
 pub(crate) mod simple_fold;
