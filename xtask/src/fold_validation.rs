@@ -1,5 +1,6 @@
 //! The FOLD-pattern scenes of `cargo xtask validate` (issue 12 item 8): the paper's Miura-ori as a
-//! FOLD file against its generator, the third-party Miura-ori under gravity, the waterbomb base
+//! FOLD file against its generator, the third-party Miura-ori (rigidly folded by `rigid_fold`)
+//! deploying under gravity, the waterbomb base
 //! folded by `fold-to` actuation, the square twist released from its folded form. One figure per
 //! scene (fold angles or a marker against time / load factor) and a section of docs/validation.md;
 //! `--quick` checks the FOLD Miura-ori against its generator on a coarse mesh and the waterbomb
@@ -187,6 +188,19 @@ fn angle_scene(
     Ok(run)
 }
 
+/// Fold angle of the ORIPA Miura-ori's straight creases when its zigzag creases fold 80° (the
+/// rigid folding; `crates/origami-patterns/src/fold_mesh/tests/kinematics.rs` checks it against
+/// the generator).
+const ORIPA_STRAIGHT_DEG: f64 = 61.3641;
+
+/// First, smallest and largest mean fold angle (deg) of probe `name`.
+fn range_deg(run: &Run, name: &str) -> Result<(f64, f64, f64), String> {
+    let (_, a) = column(run, &format!("{name}.fold_angle"))?;
+    let first = a.first().ok_or_else(|| format!("{name}: no rows"))?.to_degrees();
+    let (lo, hi) = a.iter().fold((f64::MAX, f64::MIN), |(lo, hi), x| (lo.min(x.to_degrees()), hi.max(x.to_degrees())));
+    Ok((first, lo, hi))
+}
+
 /// Final mean fold angle (deg) of probe `name`.
 fn last_deg(run: &Run, name: &str) -> Result<f64, String> {
     column(run, &format!("{name}.fold_angle"))?
@@ -224,23 +238,46 @@ pub fn full(runner: &mut Runner, md: &mut Md) -> bool {
         runner,
         md,
         "miura-oripa-gravity.toml",
-        "Third-party Miura-ori under gravity (074_miuraoripa_Miura-ori.fold)",
+        "Third-party Miura-ori deploying under gravity (074_miuraoripa_Miura-ori.fold)",
         "time (s)",
         &|r| {
+            let (z, s) = (range_deg(r, "zigzag")?, range_deg(r, "straight")?);
+            let (_, x) = column(r, "payload.z")?;
+            let (_, y) = column(r, "payload.y")?;
+            let travel = |v: &[f64]| {
+                1e3 * (v.iter().cloned().fold(f64::MIN, f64::max) - v.iter().cloned().fold(f64::MAX, f64::min))
+            };
             Ok(format!(
-                "The flat ORIPA Miura-ori (boundary triangles included), pinned at two corners of one side with a \
-                 5 g payload at a far corner, released under gravity normal to the sheet. The figures show the \
-                 mean fold angle of the mountains and of the valleys and the payload's drop; at {:.3} s mountains \
-                 {:.2}°, valleys {:.2}°: the sheet swings down about the pins as one flap, its creases turning \
-                 the same way by a fraction of a degree. Flat is a bifurcation point of the Miura mechanism, and \
-                 gravity normal to a flat sheet does not select the mountain/valley mode.",
+                "The ORIPA Miura-ori (boundary triangles included) has M/V assignments only; its stress-free state is \
+                 the pattern rigidly folded by `rigid_fold = {{ edge = 18, angle = \"80 deg\" }}` (the kinematics \
+                 solve closing every interior vertex: zigzag creases 80°, straight creases 61.36°; the probes on \
+                 edge 18 and edge 27 read {:.6}° and {:.6}° at t = 0). Pinned at the two corners of its straight \
+                 side y = 0, the paper's 40.56 g payload at the far corner of the x = 0 side, released under \
+                 gravity normal to the folded sheet's mean plane. Over {:.2} s the zigzag crease moves between \
+                 {:.2}° and {:.2}°, the straight one between {:.2}° and {:.2}°, while the payload travels {:.0} mm \
+                 in y and {:.0} mm in z: the folded sheet swings about the pin line AB like a pendulum and its \
+                 creases flex by some degrees about the rigid state; the payload does not pull it open (the \
+                 sheet is free to turn about AB, so gravity swings it rather than unfolding it).",
+                z.0,
+                s.0,
                 r.summary.final_time,
-                last_deg(r, "mountains")?,
-                last_deg(r, "valleys")?
+                z.1,
+                z.2,
+                s.1,
+                s.2,
+                travel(&y),
+                travel(&x)
             ))
         },
     );
-    section("Third-party Miura-ori under gravity", md, gravity.map(|r| r.summary.rejected_steps == 0));
+    section(
+        "Third-party Miura-ori deploying under gravity",
+        md,
+        gravity.and_then(|r| {
+            let (z, s) = (range_deg(&r, "zigzag")?, range_deg(&r, "straight")?);
+            Ok(r.summary.rejected_steps == 0 && (z.0 - 80.0).abs() < 1e-6 && (s.0 + ORIPA_STRAIGHT_DEG).abs() < 1e-3)
+        }),
+    );
     let waterbomb = angle_scene(
         runner,
         md,
