@@ -373,22 +373,6 @@ fn splice(page: &str, sections: &str) -> String {
     format!("{head}{sep}{sections}")
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn splice_replaces_the_fold_sections_only() {
-        let new = format!("{FIRST_HEADING}\nnew\n");
-        let page =
-            format!("# Validation\n\n## Simple fold\ntext\n\n{FIRST_HEADING}\nold\n\n## Waterbomb\nold\n_Total_\n");
-        assert_eq!(splice(&page, &new), format!("# Validation\n\n## Simple fold\ntext\n\n{new}"));
-        let hand_kept = format!("# Validation\n\n## Patch tests\nkept\n\n{OLD_HEADING}\nnotes\n");
-        assert_eq!(splice(&hand_kept, &new), format!("# Validation\n\n## Patch tests\nkept\n\n{new}"));
-        assert_eq!(splice("# Validation\ntext\n", &new), format!("# Validation\ntext\n\n{new}"));
-    }
-}
-
 /// One quick check: (case, what, value %, limit %).
 pub type QuickCheck = (String, String, f64, f64);
 
@@ -419,4 +403,20 @@ pub fn quick(runner: &mut Runner) -> Result<Vec<QuickCheck>, String> {
         WATERBOMB_TOLERANCE_DEG / 81.0 * 100.0,
     ));
     Ok(checks)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn splice_replaces_the_fold_sections_only() {
+        let new = format!("{FIRST_HEADING}\nnew\n");
+        let page =
+            format!("# Validation\n\n## Simple fold\ntext\n\n{FIRST_HEADING}\nold\n\n## Waterbomb\nold\n_Total_\n");
+        assert_eq!(splice(&page, &new), format!("# Validation\n\n## Simple fold\ntext\n\n{new}"));
+        let hand_kept = format!("# Validation\n\n## Patch tests\nkept\n\n{OLD_HEADING}\nnotes\n");
+        assert_eq!(splice(&hand_kept, &new), format!("# Validation\n\n## Patch tests\nkept\n\n{new}"));
+        assert_eq!(splice("# Validation\ntext\n", &new), format!("# Validation\ntext\n\n{new}"));
+    }
 }
