@@ -28,6 +28,7 @@ pub fn generalized_alpha(time_step: f64, duration: f64) -> IntegratorSettings {
         time_step,
         duration,
         adaptive: false,
+        accuracy: origami_scene::DEFAULT_ACCURACY,
         newton: NewtonKind::Modified,
         tolerance: DEFAULT_TOLERANCE,
         max_iterations: 25,

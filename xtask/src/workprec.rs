@@ -25,6 +25,8 @@ struct Setting {
     newton: &'static str,
     gauss: i64,
     tolerance: Option<f64>,
+    /// Adaptive steps from `dt` to this `integrator.accuracy` (`None`: constant step).
+    accuracy: Option<f64>,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -48,7 +50,11 @@ impl Setting {
             Integrator::MeanValue(0.0) => "energy-conserving Newmark".to_string(),
             Integrator::MeanValue(a) => format!("energy-decaying α={a}"),
         };
-        format!("{m}, h={} ms, {i}, {} Newton, Gauss {}", self.dt * 1e3, self.newton, self.gauss)
+        let h = match self.accuracy {
+            Some(a) => format!("adaptive accuracy={a} from h={} ms", self.dt * 1e3),
+            None => format!("h={} ms", self.dt * 1e3),
+        };
+        format!("{m}, {h}, {i}, {} Newton, Gauss {}", self.newton, self.gauss)
     }
 
     fn apply(&self, base: &toml::Table, mesh_key: &str, duration: f64) -> toml::Table {
@@ -56,7 +62,7 @@ impl Setting {
         data::set_key(&mut s, mesh_key, Value::Array(vec![Value::Integer(self.mesh[0]), Value::Integer(self.mesh[1])]));
         data::set_key(&mut s, "integrator.time_step", Value::Float(self.dt));
         data::set_key(&mut s, "integrator.duration", Value::Float(duration));
-        for k in ["rho_inf", "beta", "gamma", "adaptive", "energy_conserving", "energy_dissipation"] {
+        for k in ["rho_inf", "beta", "gamma", "adaptive", "accuracy", "energy_conserving", "energy_dissipation"] {
             data::remove_key(&mut s, &format!("integrator.{k}"));
         }
         match self.integrator {
@@ -74,6 +80,10 @@ impl Setting {
             }
         }
         data::set_key(&mut s, "integrator.newton", Value::String(self.newton.into()));
+        if let Some(a) = self.accuracy {
+            data::set_key(&mut s, "integrator.adaptive", Value::Boolean(true));
+            data::set_key(&mut s, "integrator.accuracy", Value::Float(a));
+        }
         if let Some(t) = self.tolerance {
             data::set_key(&mut s, "integrator.tolerance", Value::Float(t));
             data::set_key(&mut s, "integrator.max_iterations", Value::Integer(60));
@@ -97,7 +107,12 @@ struct WpCase {
     meshes: Vec<[i64; 2]>,
     dts: Vec<f64>,
     rhos: Vec<f64>,
+    /// The adaptive curve: `integrator.accuracy` values, from the base setting's step.
+    accuracies: Vec<f64>,
 }
+
+/// The adaptive curve of every full case.
+const ACCURACIES: [f64; 4] = [0.1, 0.03, 0.01, 0.003];
 
 fn wp_cases(quick: bool) -> Vec<WpCase> {
     let base = |mesh: [i64; 2], dt: f64| Setting {
@@ -107,6 +122,7 @@ fn wp_cases(quick: bool) -> Vec<WpCase> {
         newton: "full",
         gauss: 4,
         tolerance: None,
+        accuracy: None,
     };
     let reference = |mesh: [i64; 2], dt: f64| Setting { gauss: 5, tolerance: Some(1e-12), ..base(mesh, dt) };
     if quick {
@@ -122,6 +138,7 @@ fn wp_cases(quick: bool) -> Vec<WpCase> {
             meshes: vec![[2, 2], [4, 4]],
             dts: vec![2e-3, 1e-3],
             rhos: vec![0.5, 0.8],
+            accuracies: vec![0.01],
         }];
     }
     let modified = |s: Setting| Setting { newton: "modified", ..s };
@@ -138,6 +155,7 @@ fn wp_cases(quick: bool) -> Vec<WpCase> {
             meshes: vec![[2, 2], [4, 4], [8, 8], [12, 12]],
             dts: vec![4e-3, 2e-3, 1e-3, 0.5e-3],
             rhos: vec![0.0, 0.5, 0.8, 0.95],
+            accuracies: ACCURACIES.to_vec(),
         },
         WpCase {
             key: "simple-fold",
@@ -151,6 +169,7 @@ fn wp_cases(quick: bool) -> Vec<WpCase> {
             meshes: vec![[2, 2], [4, 2], [4, 4], [8, 4]],
             dts: vec![0.4e-3, 0.2e-3, 0.1e-3, 0.05e-3],
             rhos: vec![0.0, 0.5, 0.8, 0.95],
+            accuracies: ACCURACIES.to_vec(),
         },
         WpCase {
             key: "miura-2x2",
@@ -164,6 +183,7 @@ fn wp_cases(quick: bool) -> Vec<WpCase> {
             meshes: vec![[1, 1], [2, 2], [3, 3], [4, 4]],
             dts: vec![0.4e-3, 0.2e-3, 0.1e-3, 0.05e-3],
             rhos: vec![0.0, 0.5, 0.8, 0.95],
+            accuracies: ACCURACIES.to_vec(),
         },
     ]
 }
@@ -204,6 +224,9 @@ fn run_case(runner: &mut Runner, c: &WpCase) -> Result<CaseResult, String> {
     for &dt in &c.dts {
         plan.push(("time step", Setting { dt, ..c.base.clone() }, format!("h={} ms", dt * 1e3)));
     }
+    for &a in &c.accuracies {
+        plan.push(("adaptive", Setting { accuracy: Some(a), ..c.base.clone() }, format!("accuracy={a}")));
+    }
     plan.push(("integrator", Setting { integrator: Integrator::Newmark, ..c.base.clone() }, "Newmark".into()));
     for &r in &c.rhos {
         plan.push(("integrator", Setting { integrator: Integrator::Alpha(r), ..c.base.clone() }, format!("ρ∞={r}")));
@@ -242,7 +265,7 @@ fn run_case(runner: &mut Runner, c: &WpCase) -> Result<CaseResult, String> {
     }
     // Figure: one curve per family.
     let mut series = Vec::new();
-    for fam in ["mesh", "time step", "integrator", "Newton", "quadrature"] {
+    for fam in ["mesh", "time step", "adaptive", "integrator", "Newton", "quadrature"] {
         let pts: Vec<(f64, f64)> =
             points.iter().filter(|p| p.family == fam).map(|p| (p.wall, p.err_max.max(1e-6))).collect();
         if !pts.is_empty() {
@@ -329,6 +352,32 @@ fn scaling(runner: &mut Runner, quick: bool) -> Result<Vec<ScalePoint>, String> 
         });
     }
     Ok(out)
+}
+
+/// The cheapest adaptive run reaching `target` (% of range) against the cheapest constant-step run
+/// of the same setting (the time-step curve) reaching it, measured in the same run.
+fn adaptive_against_constant(adaptive: &[&Point], constant: &[&Point], target: f64) -> String {
+    let best = |pts: &[&Point]| numerics::cheapest(pts, |p| p.wall, |p| p.err_max, target).copied();
+    match (best(adaptive), best(constant)) {
+        (Some(a), Some(c)) => format!(
+            "at {} the adaptive step ({}: {} steps, {} error) takes {} against {} for the best constant step \
+             ({}: {} error), {:.2}× {}; ",
+            fmt_pct(target),
+            a.param,
+            a.run.summary.accepted_steps,
+            fmt_pct(a.err_max),
+            fmt_s(a.wall),
+            fmt_s(c.wall),
+            c.param,
+            fmt_pct(c.err_max),
+            c.wall / a.wall,
+            if a.wall < c.wall { "faster" } else { "**slower**" }
+        ),
+        (None, _) => format!("no adaptive run reaches {}; ", fmt_pct(target)),
+        (Some(a), None) => {
+            format!("the adaptive step reaches {} ({}), no constant step of the curve does; ", fmt_pct(target), a.param)
+        }
+    }
 }
 
 fn splice(doc: &str, section: &str) -> String {
@@ -443,6 +492,7 @@ pub fn main(opts: Options) -> Result<bool, String> {
         }
         // Per-family observations.
         let fam = |f: &str| r.points.iter().filter(|p| p.family == f).collect::<Vec<_>>();
+        line += &adaptive_against_constant(&fam("adaptive"), &fam("time step"), 1.0);
         let full = fam("Newton").into_iter().find(|p| p.setting.newton == "full");
         let modi = fam("Newton").into_iter().find(|p| p.setting.newton == "modified");
         if let (Some(a), Some(b)) = (full, modi) {

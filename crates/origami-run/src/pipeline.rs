@@ -9,8 +9,8 @@ use crate::summary::{Coefficients, Files, IntegratorSummary, RunStatus, RunSumma
 use ancf_assembly::{Output, System};
 use origami_scene::{BuiltScene, IntegratorKind, IntegratorSettings, NewtonKind};
 use solver::integrator::{
-    simulate, AdaptiveStep, DriverOptions, GeneralizedAlpha, GeneralizedAlphaForm, Integrator, Newmark, NewtonOptions,
-    NewtonStrategy,
+    simulate, AdaptiveStep, DriverOptions, ErrorModel, GeneralizedAlpha, GeneralizedAlphaForm, Integrator, Newmark,
+    NewtonOptions, NewtonStrategy,
 };
 use solver::iteration_solver::{FactorizationMethod, IterationSolver};
 use solver::linear::{iteration_matrix, FactorizationKind, IterationCoefficients};
@@ -265,17 +265,26 @@ pub fn integrator_for(
     }
 }
 
-/// The driver options of the scene.
-fn driver_options(settings: &IntegratorSettings) -> DriverOptions {
+/// The driver options of the scene. An adaptive run aims at `integrator.accuracy` with the
+/// scheme's error model (docs/solver.md, "Adaptive steps"); it starts from `time_step`, may halve
+/// it `max_step_halvings` times and grow it to 100 steps (at most the duration).
+fn driver_options(settings: &IntegratorSettings) -> std::result::Result<DriverOptions, SolverError> {
     let h = settings.time_step;
     let mut driver = DriverOptions::new(settings.duration, h);
     driver.max_halvings = settings.max_step_halvings.min(u32::MAX as usize) as u32;
     if settings.adaptive {
+        let model = match settings.kind {
+            IntegratorKind::GeneralizedAlpha { rho_inf } => ErrorModel::generalized_alpha(rho_inf)?,
+            // The mean-value forms keep average acceleration's kinematics (β = ¼, γ = ½).
+            IntegratorKind::Newmark { energy_conserving: true, .. } => ErrorModel::newmark(0.25, 0.5),
+            IntegratorKind::Newmark { beta, gamma, .. } => ErrorModel::newmark(beta, gamma),
+            IntegratorKind::Static { .. } => return Ok(driver),
+        };
         let min_step = h * 0.5f64.powi(settings.max_step_halvings.min(60) as i32);
         let max_step = (100.0 * h).min(settings.duration);
-        driver.adaptive = Some(AdaptiveStep::new(1e-6, min_step, max_step));
+        driver.adaptive = Some(AdaptiveStep::new(settings.accuracy, model, min_step, max_step));
     }
-    driver
+    Ok(driver)
 }
 
 /// Integrate; returns the iteration-matrix coefficients of the nominal step.
@@ -296,7 +305,13 @@ fn run_dynamic(
     let log = RefCell::new(RejectionLog::default());
     let mut integ = Counting::new(inner.as_mut(), &log);
     let coefficients = integ.iteration_coefficients(settings.time_step);
-    let driver = driver_options(settings);
+    let driver = match driver_options(settings) {
+        Ok(d) => d,
+        Err(e) => {
+            st.failure = Some(format!("cannot set up the integrator: {e}"));
+            return None;
+        }
+    };
     let duration = settings.duration;
     let r = integ.initialize(sys, 0.0, q0, v0).and_then(|_| {
         let observe = |rep: &solver::integrator::StepReport<'_>| {

@@ -83,8 +83,8 @@ pub use overrides::{apply_overrides, parse_with_overrides, Overridden};
 pub use spec::{
     parse, parse_in, ConnectorSpec, CreasesSpec, Effects, FoldPattern, FoldReference, FoldTo, IntegratorKind,
     IntegratorSettings, LoadKind, LoadSpec, MassSpec, MiuraState, NewtonKind, NodeSelection, NodeSet, OutputSettings,
-    PatternSpec, ProbeKind, ProbeSpec, Scene, SheetSpec, SupportSpec, DEFAULT_TOLERANCE, MAX_COUNT, MAX_ELEMENTS,
-    MAX_TABLE_POINTS, MEAN_VALUE_TOLERANCE,
+    PatternSpec, ProbeKind, ProbeSpec, Scene, SheetSpec, SupportSpec, DEFAULT_ACCURACY, DEFAULT_TOLERANCE, MAX_COUNT,
+    MAX_ELEMENTS, MAX_TABLE_POINTS, MEAN_VALUE_TOLERANCE,
 };
 
 /// Read, validate and build a scene from TOML text in one call.

@@ -186,6 +186,26 @@ fn energy_conserving_newmark_is_read() {
 }
 
 #[test]
+fn adaptive_accuracy_is_read_and_checked() {
+    let plain = build(&parse(&data("simple_fold.toml")).unwrap()).unwrap();
+    assert!(!plain.settings.integrator.adaptive);
+    assert_eq!(plain.settings.integrator.accuracy, origami_scene::DEFAULT_ACCURACY);
+    let (src, _) = broken("rho_inf = 0.8", "rho_inf = 0.8\nadaptive = true\naccuracy = 0.003");
+    let built = build(&parse(&src).unwrap()).unwrap();
+    assert!(built.settings.integrator.adaptive);
+    assert_eq!(built.settings.integrator.accuracy, 0.003);
+    let (src, _) = broken("rho_inf = 0.8", "rho_inf = 0.8\nadaptive = true");
+    assert_eq!(build(&parse(&src).unwrap()).unwrap().settings.integrator.accuracy, 0.01);
+    // Out of range, and without the adaptive control it is the target of.
+    for bad in ["0", "1", "-0.1"] {
+        let (src, line) = broken("rho_inf = 0.8", &format!("rho_inf = 0.8\nadaptive = true\naccuracy = {bad}"));
+        expect_error(&src, "integrator.accuracy", line + 2);
+    }
+    let (src, line) = broken("rho_inf = 0.8", "rho_inf = 0.8\naccuracy = 0.01");
+    expect_error(&src, "integrator.accuracy", line + 1);
+}
+
+#[test]
 fn newton_backtracking_limit_is_read_and_checked() {
     let built = build(&parse(&data("simple_fold.toml")).unwrap()).unwrap();
     assert_eq!(built.settings.integrator.max_backtracks, None, "default: the solver's own");

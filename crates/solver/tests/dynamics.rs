@@ -512,7 +512,7 @@ fn bad_inputs_are_errors_not_panics() {
 
 #[test]
 fn adaptive_step_follows_error_estimate() {
-    use solver::integrator::AdaptiveStep;
+    use solver::integrator::{AdaptiveStep, ErrorModel};
     // Large-amplitude pendulum: slow near the top, fast at the bottom.
     let theta0 = 3.0;
     let t_end = 5.0;
@@ -524,37 +524,30 @@ fn adaptive_step_follows_error_estimate() {
         int.position()[0]
     };
     let mut results = vec![];
-    for tol in [1e-6, 1e-8] {
+    for accuracy in [1e-2, 1e-3, 1e-4] {
         let mut sys = Pendulum { omega2: 4.0 };
         let mut int =
             GeneralizedAlpha::new(&sys, 0.9, GeneralizedAlphaForm::ArnoldBruls, NewtonOptions::default()).unwrap();
         int.initialize(&mut sys, 0.0, &[theta0], &[0.0]).unwrap();
-        let options =
-            DriverOptions { adaptive: Some(AdaptiveStep::new(tol, 1e-6, 0.5)), ..DriverOptions::new(t_end, 0.5) };
-        let mut worst = 0.0f64;
-        let run = simulate(
-            &mut int,
-            &mut sys,
-            &options,
-            |r| {
-                worst = worst.max(r.stats.error_estimate);
-                ControlFlow::Continue(())
-            },
-            |_| {},
-        )
-        .unwrap();
+        let model = ErrorModel::generalized_alpha(0.9).unwrap();
+        let options = DriverOptions {
+            adaptive: Some(AdaptiveStep::new(accuracy, model, 1e-6, 0.5)),
+            ..DriverOptions::new(t_end, 0.5)
+        };
+        let run = simulate(&mut int, &mut sys, &options, |_| ControlFlow::Continue(()), |_| {}).unwrap();
         let err = (int.position()[0] - reference).abs();
         println!(
-            "tol {tol:e}: {} steps, {} rejected, h in [{:.2e}, {:.2e}], max estimate {worst:.2e}, global error {err:.2e}",
+            "accuracy {accuracy:e}: {} steps, {} rejected, h in [{:.2e}, {:.2e}], global error {err:.2e}",
             run.accepted_steps, run.rejected_steps, run.min_step, run.max_step
         );
         assert_eq!(int.time(), t_end);
-        assert!(worst <= tol, "{worst}");
+        // The answer's range is 2θ₀ (the swing from θ₀ to −θ₀); the final angle to that accuracy.
+        assert!(err <= accuracy * 2.0 * theta0, "{err} for accuracy {accuracy}");
         assert!(run.rejected_steps > 0, "the initial 0.5 s step must be rejected");
         assert!(run.max_step > 3.0 * run.min_step, "step size should vary");
         results.push((err, run.accepted_steps));
     }
-    assert!(results[1].0 < results[0].0 / 10.0, "{results:?}");
+    assert!(results[1].0 < results[0].0 / 5.0, "{results:?}");
     assert!(results[1].1 > results[0].1);
 }
 
@@ -701,14 +694,15 @@ fn energy_conserving_newmark_needs_the_potential_and_survives_retries() {
     assert!(matches!(err, SolverError::Unsupported { .. }), "{err}");
     assert!(err.to_string().contains("potential"), "{err}");
     // Adaptive steps with rejections and reverts keep the conserving bookkeeping consistent.
-    use solver::integrator::AdaptiveStep;
+    use solver::integrator::{AdaptiveStep, ErrorModel};
     // Tolerances 1e-12: the drift is the Newton tolerance summed over ~1200 attempts.
     let (mut sys, q0, v0) = stiff_spring_pendulum();
     let tight = NewtonOptions { increment_tolerance: 1e-12, residual_tolerance: 1e-12, ..NewtonOptions::default() };
     let mut int = Newmark::energy_conserving(&sys, tight).unwrap();
     int.initialize(&mut sys, 0.0, &q0, &v0).unwrap();
     let e0 = sys.energy(&q0, &v0);
-    let options = DriverOptions { adaptive: Some(AdaptiveStep::new(1e-5, 1e-7, 0.5)), ..DriverOptions::new(2.0, 0.5) };
+    let adaptive = AdaptiveStep::new(1e-3, ErrorModel::newmark(0.25, 0.5), 1e-7, 0.5);
+    let options = DriverOptions { adaptive: Some(adaptive), ..DriverOptions::new(2.0, 0.5) };
     let mut worst = 0.0f64;
     let run = simulate(
         &mut int,

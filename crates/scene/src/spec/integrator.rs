@@ -24,13 +24,14 @@ pub(crate) struct RawIntegrator {
     pub max_step_halvings: V,
     pub max_backtracks: V,
     pub adaptive: V,
+    pub accuracy: V,
     pub energy_conserving: V,
     pub energy_dissipation: V,
 }
 
 impl RawIntegrator {
     /// Every key with its value, for the kind checks.
-    fn keys(&self) -> [(&'static str, &V); 15] {
+    fn keys(&self) -> [(&'static str, &V); 16] {
         [
             ("kind", &self.kind),
             ("rho_inf", &self.rho_inf),
@@ -45,6 +46,7 @@ impl RawIntegrator {
             ("max_step_halvings", &self.max_step_halvings),
             ("max_backtracks", &self.max_backtracks),
             ("adaptive", &self.adaptive),
+            ("accuracy", &self.accuracy),
             ("energy_conserving", &self.energy_conserving),
             ("energy_dissipation", &self.energy_dissipation),
         ]
@@ -70,15 +72,23 @@ pub(crate) fn read(cx: &Cx, raw: &Spanned<RawIntegrator>) -> Result<IntegratorSe
     )?;
     let (kind, time_step, duration, adaptive) = match kind {
         "generalized-alpha" => {
-            t.only(cx, kind, &["rho_inf", "time_step", "duration", "adaptive"])?;
+            t.only(cx, kind, &["rho_inf", "time_step", "duration", "adaptive", "accuracy"])?;
             let rho_inf =
                 t.fraction(cx, "rho_inf", &t.r.rho_inf, 0.8, |x| (0.0..=1.0).contains(&x), "must lie in [0, 1]")?;
             let (dt, d, a) = t.dynamic(cx)?;
             (IntegratorKind::GeneralizedAlpha { rho_inf }, dt, d, a)
         }
         "newmark" => {
-            let extra =
-                ["beta", "gamma", "time_step", "duration", "adaptive", "energy_conserving", "energy_dissipation"];
+            let extra = [
+                "beta",
+                "gamma",
+                "time_step",
+                "duration",
+                "adaptive",
+                "accuracy",
+                "energy_conserving",
+                "energy_dissipation",
+            ];
             t.only(cx, kind, &extra)?;
             let kind = t.newmark(cx)?;
             let (dt, d, a) = t.dynamic(cx)?;
@@ -87,7 +97,7 @@ pub(crate) fn read(cx: &Cx, raw: &Spanned<RawIntegrator>) -> Result<IntegratorSe
         _ => {
             t.only(cx, kind, &["load_steps"])?;
             let load_steps = t.count(cx, "load_steps", &t.r.load_steps, 1, 1_000_000)?.unwrap_or(1);
-            (IntegratorKind::Static { load_steps }, 0.0, 0.0, false)
+            (IntegratorKind::Static { load_steps }, 0.0, 0.0, None)
         }
     };
     t.settings(cx, kind, (time_step, duration, adaptive))
@@ -110,8 +120,8 @@ impl Table<'_> {
         v.as_ref().map(|v| cx.integer(&format!("integrator.{name}"), cx.line(v), v.get_ref(), lo, hi)).transpose()
     }
 
-    /// Time step, duration and step control of the dynamic kinds.
-    fn dynamic(&self, cx: &Cx) -> Result<(f64, f64, bool)> {
+    /// Time step, duration and step control (the accuracy of an adaptive run) of the dynamic kinds.
+    fn dynamic(&self, cx: &Cx) -> Result<(f64, f64, Option<f64>)> {
         let (line, r) = (self.line, self.r);
         let dt =
             cx.required_positive("integrator.time_step", &r.time_step, line, "e.g. \"0.1 ms\"", Dimension::TIME)?;
@@ -124,7 +134,17 @@ impl Table<'_> {
                 "must not exceed the duration",
             ));
         }
-        Ok((dt, duration, cx.boolean("integrator.adaptive", &r.adaptive, false)?))
+        let adaptive = cx.boolean("integrator.adaptive", &r.adaptive, false)?;
+        if let (Some(v), false) = (&r.accuracy, adaptive) {
+            return Err(cx.invalid(
+                "integrator.accuracy",
+                cx.line(v),
+                "needs adaptive = true (it is the target of the adaptive step control)",
+            ));
+        }
+        let accuracy =
+            self.fraction(cx, "accuracy", &r.accuracy, DEFAULT_ACCURACY, |x| x > 0.0 && x < 1.0, "must lie in (0, 1)")?;
+        Ok((dt, duration, adaptive.then_some(accuracy)))
     }
 
     /// Newmark's β and γ, and its energy-conserving (or -decaying) mean-value form.
@@ -163,7 +183,7 @@ impl Table<'_> {
     }
 
     /// The Newton settings every kind has, with the kind's step data.
-    fn settings(&self, cx: &Cx, kind: IntegratorKind, step: (f64, f64, bool)) -> Result<IntegratorSettings> {
+    fn settings(&self, cx: &Cx, kind: IntegratorKind, step: (f64, f64, Option<f64>)) -> Result<IntegratorSettings> {
         let r = self.r;
         let newton = match &r.newton {
             // Modified Newton (docs/solver.md): with the mass-scaled residual test it matches full
@@ -190,7 +210,8 @@ impl Table<'_> {
             kind,
             time_step: step.0,
             duration: step.1,
-            adaptive: step.2,
+            adaptive: step.2.is_some(),
+            accuracy: step.2.unwrap_or(DEFAULT_ACCURACY),
             newton,
             tolerance,
             max_iterations: self.count(cx, "max_iterations", &r.max_iterations, 1, 10_000)?.unwrap_or(25),
@@ -199,6 +220,10 @@ impl Table<'_> {
         })
     }
 }
+
+/// Default relative accuracy of an adaptive run (`integrator.accuracy`): the 1 % answer the
+/// work-precision study aims at (docs/performance.md).
+pub const DEFAULT_ACCURACY: f64 = 0.01;
 
 /// Default Newton tolerance (scaled increment and residual) of a scene. Chosen from the
 /// validated scenes' data (docs/solver.md): against full Newton at 1e-10, modified Newton at 1e-6

@@ -25,7 +25,7 @@ mod world;
 
 pub use fold_pattern::{FoldPattern, FoldReference};
 pub use fold_to::FoldTo;
-pub use integrator::{DEFAULT_TOLERANCE, MEAN_VALUE_TOLERANCE};
+pub use integrator::{DEFAULT_ACCURACY, DEFAULT_TOLERANCE, MEAN_VALUE_TOLERANCE};
 pub use types::*;
 
 use crate::error::{Result, SceneError};

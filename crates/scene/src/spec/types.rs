@@ -312,6 +312,9 @@ pub struct IntegratorSettings {
     pub duration: f64,
     /// Adaptive step control (dynamic kinds).
     pub adaptive: bool,
+    /// Relative accuracy of the displacement history the adaptive control aims at
+    /// (`integrator.accuracy`, default 0.01; unused without `adaptive`).
+    pub accuracy: f64,
     /// Newton variant.
     pub newton: NewtonKind,
     /// Newton tolerance (scaled increment and residual).

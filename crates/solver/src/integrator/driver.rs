@@ -1,11 +1,12 @@
 //! The [`simulate`] driver: step-size control (halving on failure and growth back, or the
-//! error-controlled step of [`AdaptiveStep`]), observer and progress callbacks, run statistics,
-//! and [`Watched`], which shows a caller every rejected attempt.
+//! error-controlled step of [`AdaptiveStep`], `adaptive.rs`), observer and progress callbacks,
+//! run statistics, and [`Watched`], which shows a caller every rejected attempt.
 
 use std::cell::RefCell;
 use std::ops::ControlFlow;
 use std::time::{Duration, Instant};
 
+use super::adaptive::{AdaptiveStep, Controller, Decision};
 use super::{Counters, Integrator, StepStats, Timing};
 use crate::linear::IterationCoefficients;
 use crate::{SecondOrderSystem, SolverError};
@@ -25,54 +26,6 @@ pub struct DriverOptions {
     pub max_steps: usize,
     /// Error-controlled step size (default `None`: constant nominal step).
     pub adaptive: Option<AdaptiveStep>,
-}
-
-/// Step-size control from the local error estimate [`StepStats::error_estimate`].
-///
-/// After each step the next one is `h · clamp(safety · (tolerance / err)^{1/3}, 0.2, max_growth)`,
-/// limited to `[min_step, max_step]` (the estimate is O(h³)). A step with `err > tolerance` is
-/// reverted ([`Integrator::revert`]) and retried with the reduced step unless it already used
-/// `min_step`. `DriverOptions::step` is the initial step; Newton failures still halve the step.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct AdaptiveStep {
-    /// Tolerance on the scaled local error estimate.
-    pub tolerance: f64,
-    /// Smallest step the controller may choose.
-    pub min_step: f64,
-    /// Largest step the controller may choose.
-    pub max_step: f64,
-    /// Safety factor in (0, 1] (default 0.9).
-    pub safety: f64,
-    /// Largest growth factor per step (default 2).
-    pub max_growth: f64,
-}
-
-impl AdaptiveStep {
-    /// Controller with default safety and growth limits.
-    pub fn new(tolerance: f64, min_step: f64, max_step: f64) -> Self {
-        Self { tolerance, min_step, max_step, safety: 0.9, max_growth: 2.0 }
-    }
-
-    fn validate(&self) -> Result<(), SolverError> {
-        let bad = |name, value, reason| Err(SolverError::InvalidParameter { name, value, reason });
-        if !(self.tolerance.is_finite() && self.tolerance > 0.0) {
-            return bad("adaptive.tolerance", self.tolerance, "must be finite and positive");
-        }
-        if !(self.min_step.is_finite()
-            && self.min_step > 0.0
-            && self.max_step.is_finite()
-            && self.max_step >= self.min_step)
-        {
-            return bad("adaptive.min_step", self.min_step, "need 0 < min_step ≤ max_step < ∞");
-        }
-        if !(self.safety > 0.0 && self.safety <= 1.0) {
-            return bad("adaptive.safety", self.safety, "must lie in (0, 1]");
-        }
-        if !(self.max_growth.is_finite() && self.max_growth >= 1.0) {
-            return bad("adaptive.max_growth", self.max_growth, "must be ≥ 1");
-        }
-        Ok(())
-    }
 }
 
 impl DriverOptions {
@@ -197,12 +150,14 @@ impl StepControl {
 /// Attempts the step from `t` until one is accepted: halves after a failure (up to
 /// `max_halvings`), reverts and shortens an adaptive step whose error is too large. Returns the
 /// accepted step's statistics (with `rejected_attempts`) and whether it landed on `t_end`; the
-/// error of the last attempt when no retry is left (`halvings` set).
+/// error of the last attempt when no retry is left (`halvings` set). An adaptive step whose
+/// estimate exceeds its tolerance is retried unless it already used `min_step` (then kept).
 fn accepted_step<I: Integrator + ?Sized>(
     integrator: &mut I,
     system: &mut dyn SecondOrderSystem,
     options: &DriverOptions,
     control: &mut StepControl,
+    mut controller: Option<&mut Controller>,
     run: &mut RunStats,
     t: f64,
 ) -> Result<(StepStats, bool), SolverError> {
@@ -213,18 +168,26 @@ fn accepted_step<I: Integrator + ?Sized>(
         let h_try = if last { remaining } else { control.h };
         match integrator.step(system, h_try) {
             Ok(mut stats) => {
-                if let Some(ad) = options.adaptive {
-                    let err = stats.error_estimate;
-                    let factor = if err > 0.0 { ad.safety * (ad.tolerance / err).cbrt() } else { ad.max_growth };
-                    if err > ad.tolerance && h_try > ad.min_step && integrator.revert() {
-                        rejected_here += 1;
-                        run.rejected_steps += 1;
-                        control.h = (h_try * factor.max(0.2)).max(ad.min_step);
-                        continue;
+                if let Some(c) = controller.as_deref_mut() {
+                    let ratio = c.ratio(h_try, integrator.position(), integrator.acceleration());
+                    let decision = match c.options.decide(h_try, ratio) {
+                        // While the filter fills, the scene's step is trusted (adaptive.rs).
+                        Decision::Reject { .. } if c.filling() && h_try <= options.step => {
+                            Decision::Accept { next: h_try }
+                        }
+                        d => d,
+                    };
+                    match decision {
+                        Decision::Reject { next } if h_try > c.options.min_step && integrator.revert() => {
+                            rejected_here += 1;
+                            run.rejected_steps += 1;
+                            control.h = next;
+                            continue;
+                        }
+                        Decision::Accept { next } if !last => control.h = next,
+                        _ => {}
                     }
-                    if !last {
-                        control.h = (h_try * factor.clamp(0.2, ad.max_growth)).clamp(ad.min_step, ad.max_step);
-                    }
+                    c.accepted(h_try, integrator.acceleration());
                 }
                 stats.rejected_attempts = rejected_here;
                 return Ok((stats, last));
@@ -274,9 +237,10 @@ fn finish_run<I: Integrator + ?Sized>(run: &mut RunStats, c0: &Counters, integra
 /// `options.max_halvings` times in a row; after `growth_after` consecutive successes the step
 /// doubles back towards the nominal one. When no retry is left the last
 /// [`SolverError::StepFailed`] is returned with `halvings` set; results delivered so far stay
-/// with the caller. With `options.adaptive` the step size follows the local error estimate
-/// instead (see [`AdaptiveStep`]). Each rejected attempt can be seen one by one by wrapping the
-/// integrator in [`Watched`]. The driver loop itself allocates nothing.
+/// with the caller. With `options.adaptive` the step size follows the filtered local error
+/// estimate instead, to the run's accuracy (see [`AdaptiveStep`]). Each rejected attempt can be
+/// seen one by one by wrapping the integrator in [`Watched`]. The driver loop itself allocates
+/// nothing (the adaptive controller's buffers are allocated before it).
 pub fn simulate<I, O, P>(
     integrator: &mut I,
     system: &mut dyn SecondOrderSystem,
@@ -295,19 +259,24 @@ where
     let c0 = integrator.counters();
     let mut run = RunStats { t_final: t_start, min_step: f64::INFINITY, max_step: 0.0, ..Default::default() };
     let mut control = StepControl { h: options.step, depth: 0, successes: 0 };
+    let mut controller = options.adaptive.map(|ad| {
+        let start = (integrator.position(), integrator.velocity(), integrator.acceleration());
+        Controller::new(ad, &*system, start, options.t_end - t_start)
+    });
     let mut t = t_start;
     while t < options.t_end {
         if run.accepted_steps >= options.max_steps {
             run.stopped_early = true;
             break;
         }
-        let (stats, last) = match accepted_step(integrator, system, options, &mut control, &mut run, t) {
-            Ok(accepted) => accepted,
-            Err(e) => {
-                finish_run(&mut run, &c0, integrator, wall_start);
-                return Err(e);
-            }
-        };
+        let (stats, last) =
+            match accepted_step(integrator, system, options, &mut control, controller.as_mut(), &mut run, t) {
+                Ok(accepted) => accepted,
+                Err(e) => {
+                    finish_run(&mut run, &c0, integrator, wall_start);
+                    return Err(e);
+                }
+            };
         system.accept_step(integrator.position(), integrator.velocity(), integrator.time());
         t = if last { options.t_end } else { integrator.time() };
         run.t_final = integrator.time();

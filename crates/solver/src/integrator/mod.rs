@@ -146,6 +146,7 @@
 //! (`generalized_alpha.rs`); [`Newmark`] and [`GeneralizedAlpha`] are the engine with them.
 //! Options are in `options.rs`, statistics in `stats.rs`, the [`simulate`] driver in `driver.rs`.
 
+mod adaptive;
 mod driver;
 mod engine;
 mod generalized_alpha;
@@ -156,7 +157,8 @@ mod options;
 mod scheme;
 mod stats;
 
-pub use driver::{simulate, AdaptiveStep, AttemptObserver, DriverOptions, Progress, RunStats, StepReport, Watched};
+pub use adaptive::{AdaptiveStep, Decision, ErrorModel};
+pub use driver::{simulate, AttemptObserver, DriverOptions, Progress, RunStats, StepReport, Watched};
 pub use engine::ImplicitIntegrator;
 pub use generalized_alpha::{GeneralizedAlpha, GeneralizedAlphaForm, GeneralizedAlphaScheme};
 pub use newmark::{Newmark, NewmarkScheme};
