@@ -357,8 +357,10 @@ fn scaling(runner: &mut Runner, quick: bool) -> Result<Vec<ScalePoint>, String> 
 /// The cheapest adaptive run reaching `target` (% of range) against the cheapest constant-step run
 /// of the same setting (the time-step curve) reaching it, measured in the same run.
 fn adaptive_against_constant(adaptive: &[&Point], constant: &[&Point], target: f64) -> String {
-    let best = |pts: &[&Point]| numerics::cheapest(pts, |p| p.wall, |p| p.err_max, target).copied();
-    match (best(adaptive), best(constant)) {
+    fn best<'a>(pts: &[&'a Point], target: f64) -> Option<&'a Point> {
+        numerics::cheapest(pts, |p| p.wall, |p| p.err_max, target).copied()
+    }
+    match (best(adaptive, target), best(constant, target)) {
         (Some(a), Some(c)) => format!(
             "at {} the adaptive step ({}: {} steps, {} error) takes {} against {} for the best constant step \
              ({}: {} error), {:.2}× {}; ",
