@@ -30,6 +30,7 @@
 #![warn(missing_docs)]
 
 mod adapter;
+mod body_frames;
 mod energy;
 mod error;
 pub mod files;

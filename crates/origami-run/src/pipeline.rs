@@ -373,7 +373,7 @@ fn summarize(
         warnings: built.warnings.clone(),
         dof_total: system.dof_total(),
         dof_free: system.dof_free(),
-        plate_elements: system.model().elements().len(),
+        plate_elements: system.model().elements().len() - built.bodies.len(),
         crease_tsdas: built.crease_connectors.len(),
         integrator: IntegratorSummary::new(settings, max_backtracks),
         final_time: totals.final_time,

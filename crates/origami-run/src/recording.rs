@@ -1,12 +1,13 @@
 //! The recording of accepted states (on the writer thread): a probes row, an energy row and, when
 //! due, a VTU frame per state.
 
+use crate::body_frames::BodyFrames;
 use crate::energy::{BalanceMonitor, PowerIntegrals};
 use crate::error::{Result, RunError};
 use crate::files::{self, Csv, Frame, Series};
 use ancf_assembly::{System, Workspace};
 use ancf_element::{ElasticEnergy, Vec3};
-use origami_scene::{BuiltScene, ProbeKind, ResolvedProbe};
+use origami_scene::{BuiltBody, BuiltScene, ProbeKind, ResolvedBodyProbe, ResolvedProbe};
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
@@ -45,12 +46,15 @@ struct Frames {
     node_angle: Vec<f64>,
     node_angle_count: Vec<usize>,
     element_energy: Vec<ElasticEnergy>,
+    bodies: BodyFrames,
 }
 
 /// The recording itself.
 pub struct Recording<'a> {
     system: &'a System,
     probes: &'a [ResolvedProbe],
+    body_probes: &'a [ResolvedBodyProbe],
+    bodies: &'a [BuiltBody],
     ws: Workspace,
     probes_csv: Csv,
     energy_csv: Csv,
@@ -65,14 +69,18 @@ pub struct Recording<'a> {
     last_flush: Instant,
 }
 
-/// The probes.csv header: `time`, then `name.x/.y/.z` per position probe and `name.fold_angle`.
-fn probe_header(probes: &[ResolvedProbe]) -> Vec<String> {
+/// The probes.csv header: `time`, then `name.x/.y/.z` per position probe and `name.fold_angle`,
+/// then `name.x/.y/.z` per body-point probe.
+fn probe_header(probes: &[ResolvedProbe], body_probes: &[ResolvedBodyProbe]) -> Vec<String> {
     let mut header = vec!["time".to_string()];
     for p in probes {
         match p.kind {
             ProbeKind::Position => header.extend(["x", "y", "z"].map(|c| format!("{}.{c}", p.name))),
             ProbeKind::FoldAngle => header.push(format!("{}.fold_angle", p.name)),
         }
+    }
+    for p in body_probes {
+        header.extend(["x", "y", "z"].map(|c| format!("{}.{c}", p.name)));
     }
     header
 }
@@ -94,8 +102,9 @@ impl Frames {
     fn new(built: &BuiltScene, dir: &Path, static_run: bool) -> Result<Self> {
         let model = built.system.model();
         let nodes = model.nodes();
-        let cells: Vec<[usize; 4]> = model
-            .elements()
+        // The plates: every element but the rigid bodies (added after them).
+        let plates = model.elements().len() - built.bodies.len();
+        let cells: Vec<[usize; 4]> = model.elements()[..plates]
             .iter()
             .map(|e| {
                 let mut c = [0usize; 4];
@@ -130,6 +139,7 @@ impl Frames {
             node_angle: vec![0.0; nodes.len()],
             node_angle_count: vec![0; nodes.len()],
             element_energy: Vec::new(),
+            bodies: BodyFrames::new(built),
         })
     }
 
@@ -177,6 +187,7 @@ impl Frames {
         }
         self.node_angles(system, crease_angles);
         system.element_energies(&full, ws, &mut self.element_energy);
+        self.element_energy.truncate(self.cells.len());
         let membrane: Vec<f64> = self.element_energy.iter().map(|e| e.membrane).collect();
         let bending: Vec<f64> = self.element_energy.iter().map(|e| e.bending).collect();
         let density: Vec<f64> = self
@@ -202,6 +213,7 @@ impl Frames {
             None => self.series.insert(Series::create(&self.dir.join("series.pvd"))?),
         };
         series.add(t, &name)?;
+        self.bodies.write(&self.dir, self.count, &full, t)?;
         self.count += 1;
         self.last_t = Some(t);
         Ok(start.elapsed())
@@ -212,11 +224,13 @@ impl<'a> Recording<'a> {
     /// Create probes.csv and energy.csv in `dir` (and `frames/` when frames are on).
     pub fn new(built: &'a BuiltScene, dir: &Path, static_run: bool) -> Result<Self> {
         let system = &built.system;
-        let probes_csv = Csv::create(&dir.join("probes.csv"), &probe_header(&built.probes))?;
+        let probes_csv = Csv::create(&dir.join("probes.csv"), &probe_header(&built.probes, &built.body_probes))?;
         let energy_csv = Csv::create(&dir.join("energy.csv"), &ENERGY_HEADER.map(String::from))?;
         Ok(Recording {
             system,
             probes: &built.probes,
+            body_probes: &built.body_probes,
+            bodies: &built.bodies,
             ws: system.workspace(),
             probes_csv,
             energy_csv,
@@ -301,6 +315,10 @@ impl<'a> Recording<'a> {
                     self.row.push(mean);
                 }
             }
+        }
+        for p in self.body_probes {
+            let x = self.bodies[p.body].placed.point(full, p.initial);
+            self.row.extend([x.x, x.y, x.z]);
         }
     }
 

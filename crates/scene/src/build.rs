@@ -9,12 +9,14 @@ use origami_patterns::PatternMesh;
 use std::collections::BTreeMap;
 use std::sync::Arc;
 
+mod bodies;
 mod creases;
 mod effects;
 mod law;
 pub(crate) mod pattern;
 mod probes;
 
+pub use bodies::{BuiltBody, ResolvedBodyProbe};
 pub use law::{CounterSnapshot, EvaluationCounters, LawFamily, SceneMomentLaw};
 pub use pattern::fold::FOLDED_SHARING_TOLERANCE;
 
@@ -86,6 +88,10 @@ pub struct BuiltScene {
     pub counters: Arc<EvaluationCounters>,
     /// The FOLD pattern (file, frame, mesh), for `kind = "fold"` scenes.
     pub fold: Option<Arc<FoldPattern>>,
+    /// The rigid bodies built (effect `rigid_bodies`), in `[[bodies]]` order.
+    pub bodies: Vec<BuiltBody>,
+    /// Probes following body points.
+    pub body_probes: Vec<ResolvedBodyProbe>,
 }
 
 impl BuiltScene {
@@ -99,7 +105,7 @@ impl BuiltScene {
             "{} DOF ({} free), {} plate elements, {} crease TSDAs\n",
             self.system.dof_total(),
             self.system.dof_free(),
-            self.system.model().elements().len(),
+            self.system.model().elements().len() - self.bodies.len(),
             self.crease_connectors.len()
         );
         s += &format!(
@@ -193,6 +199,14 @@ fn finish(scene: &Scene, options: BuildOptions, pm: PatternMesh) -> Result<Built
         scene.connectors.iter().map(|s| with_nodes(&s.nodes).map(|n| (n, s))).collect::<Result<_>>()?;
     let loads: Vec<_> = scene.loads.iter().map(|s| with_nodes(&s.nodes).map(|n| (n, s))).collect::<Result<_>>()?;
     let probe_nodes: Vec<_> = scene.probes.iter().map(|p| with_nodes(&p.nodes)).collect::<Result<_>>()?;
+    let body_nodes: Vec<_> = scene
+        .bodies
+        .iter()
+        .map(|b| match &b.attach {
+            BodyAttach::Ball(set) | BodyAttach::Weld(set) => with_nodes(set).map(Some),
+            _ => Ok(None),
+        })
+        .collect::<Result<_>>()?;
     let node_sets = pm.sets.clone();
 
     let mut a = Assembly {
@@ -215,6 +229,8 @@ fn finish(scene: &Scene, options: BuildOptions, pm: PatternMesh) -> Result<Built
     let crease_connectors = creases::add(scene, &mut a.model, &a.counters, &mut a.notes, &mut a.effects)?;
     a.connectors(&connectors)?;
     a.loads(&loads)?;
+    let bodies = a.bodies(&body_nodes)?;
+    let body_probes = bodies::resolve_probes(&scene.body_probes, &bodies)?;
     let probes = probes::resolve(&a.model, &scene.probes, probe_nodes, &crease_connectors)?;
 
     let system = System::new(a.model).map_err(|e| build_err("assembly", e))?;
@@ -234,6 +250,8 @@ fn finish(scene: &Scene, options: BuildOptions, pm: PatternMesh) -> Result<Built
         crease_connectors,
         counters: a.counters,
         fold,
+        bodies,
+        body_probes,
     })
 }
 

@@ -72,8 +72,8 @@ mod spec;
 pub mod units;
 
 pub use build::{
-    build, build_with, BuildOptions, BuiltScene, CounterSnapshot, CreaseTsdaInfo, EvaluationCounters, LawFamily,
-    ResolvedProbe, RunSettings, SceneMomentLaw, FOLDED_SHARING_TOLERANCE,
+    build, build_with, BuildOptions, BuiltBody, BuiltScene, CounterSnapshot, CreaseTsdaInfo, EvaluationCounters,
+    LawFamily, ResolvedBodyProbe, ResolvedProbe, RunSettings, SceneMomentLaw, FOLDED_SHARING_TOLERANCE,
 };
 pub use error::{Result, SceneError};
 pub use fold_template::fold_template;
@@ -81,10 +81,11 @@ pub use fold_template::fold_template;
 pub use origami_patterns::{miura_facet_inclination, miura_height_from_inclination};
 pub use overrides::{apply_overrides, parse_with_overrides, Overridden};
 pub use spec::{
-    parse, parse_in, ConnectorSpec, CreasesSpec, Effects, FoldPattern, FoldReference, FoldTo, IntegratorKind,
-    IntegratorSettings, LoadKind, LoadSpec, MassSpec, MiuraState, NewtonKind, NodeSelection, NodeSet, OutputSettings,
-    PatternSpec, ProbeKind, ProbeSpec, Scene, SheetSpec, SupportSpec, DEFAULT_TOLERANCE, MAX_COUNT, MAX_ELEMENTS,
-    MAX_TABLE_POINTS, MEAN_VALUE_TOLERANCE,
+    parse, parse_in, BodyAttach, BodyInertia, BodyProbeSpec, BodySpec, ConnectorSpec, CreasesSpec, Effects,
+    FoldPattern, FoldReference, FoldTo, IntegratorKind, IntegratorSettings, LoadKind, LoadSpec, MassSpec, MiuraState,
+    NewtonKind, NodeSelection, NodeSet, OutputSettings, PatternSpec, ProbeKind, ProbeSpec, Scene, SheetSpec,
+    SupportSpec, DEFAULT_RIGIDITY_FREQUENCY, DEFAULT_TOLERANCE, MAX_COUNT, MAX_ELEMENTS, MAX_TABLE_POINTS,
+    MEAN_VALUE_TOLERANCE,
 };
 
 /// Read, validate and build a scene from TOML text in one call.

@@ -28,7 +28,7 @@ pub(super) struct Assembly<'s> {
 impl Assembly<'_> {
     /// The entries of `table` (`[[masses]]`) if `effect` is on (`add`); note them if it is off, or
     /// note that it is on with nothing to build.
-    fn entries(
+    pub(super) fn entries(
         &mut self,
         on: bool,
         effect: &str,

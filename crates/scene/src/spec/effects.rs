@@ -20,19 +20,20 @@ pub(crate) struct RawEffects {
     pub loads: V,
     pub membrane: V,
     pub bending: V,
+    pub rigid_bodies: V,
 }
 
 /// Read `[effects]` (absent: [`Effects::default`]): the effects and, for each in
 /// [`Effects::list`] order, the line that set it (the table's line if not written, else 1).
-pub(crate) fn read(cx: &Cx, raw: Option<&Spanned<RawEffects>>) -> Result<(Effects, [usize; 9])> {
+pub(crate) fn read(cx: &Cx, raw: Option<&Spanned<RawEffects>>) -> Result<(Effects, [usize; 10])> {
     let mut effects = Effects::default();
-    let mut lines = [1usize; 9];
+    let mut lines = [1usize; 10];
     let Some(e) = raw else {
         return Ok((effects, lines));
     };
     let r = e.get_ref();
     let d = Effects::default();
-    let fields: [(&str, &V, bool, &mut bool); 9] = [
+    let fields: [(&str, &V, bool, &mut bool); 10] = [
         ("gravity", &r.gravity, d.gravity, &mut effects.gravity),
         ("masses", &r.masses, d.masses, &mut effects.masses),
         ("crease_springs", &r.crease_springs, d.crease_springs, &mut effects.crease_springs),
@@ -42,6 +43,7 @@ pub(crate) fn read(cx: &Cx, raw: Option<&Spanned<RawEffects>>) -> Result<(Effect
         ("loads", &r.loads, d.loads, &mut effects.loads),
         ("membrane", &r.membrane, d.membrane, &mut effects.membrane),
         ("bending", &r.bending, d.bending, &mut effects.bending),
+        ("rigid_bodies", &r.rigid_bodies, d.rigid_bodies, &mut effects.rigid_bodies),
     ];
     for (i, (name, v, default, slot)) in fields.into_iter().enumerate() {
         *slot = cx.boolean(&format!("effects.{name}"), v, default)?;
@@ -54,7 +56,7 @@ pub(crate) fn read(cx: &Cx, raw: Option<&Spanned<RawEffects>>) -> Result<(Effect
 /// there; else the error names the effect's line from `lines`).
 pub(crate) fn check_crease_data(
     effects: &Effects,
-    lines: &[usize; 9],
+    lines: &[usize; 10],
     creases: Option<&CreasesSpec>,
     creases_line: Option<usize>,
 ) -> Result<()> {

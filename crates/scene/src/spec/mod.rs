@@ -6,6 +6,7 @@
 //! several errors always reports the same one.
 
 mod actuator;
+mod bodies;
 mod connectors;
 mod creases;
 pub(crate) mod cursor;
@@ -23,6 +24,7 @@ mod supports;
 mod types;
 mod world;
 
+pub use bodies::{BodyAttach, BodyInertia, BodySpec, DEFAULT_RIGIDITY_FREQUENCY};
 pub use fold_pattern::{FoldPattern, FoldReference};
 pub use fold_to::FoldTo;
 pub use integrator::{DEFAULT_TOLERANCE, MEAN_VALUE_TOLERANCE};
@@ -59,6 +61,8 @@ struct RawScene {
     connectors: Vec<Spanned<connectors::RawConnector>>,
     #[serde(default)]
     loads: Vec<Spanned<loads::RawLoad>>,
+    #[serde(default)]
+    bodies: Vec<Spanned<bodies::RawBody>>,
     effects: Option<Spanned<effects::RawEffects>>,
     world: Option<Spanned<world::RawWorld>>,
     integrator: Option<Spanned<integrator::RawIntegrator>>,
@@ -90,11 +94,12 @@ pub fn parse_in(src: &str, base: &Path) -> Result<Scene> {
     let masses = masses::read(&cx, &raw.masses)?;
     let connectors = connectors::read(&cx, &raw.connectors)?;
     let loads = loads::read(&cx, &raw.loads)?;
+    let bodies = bodies::read(&cx, &raw.bodies)?;
     let (gravity, gravity_given) = world::read(&cx, raw.world.as_ref())?;
     let (effects, effect_lines) = effects::read(&cx, raw.effects.as_ref())?;
     let creases_line = raw.creases.as_ref().map(|c| cx.line(c));
     effects::check_crease_data(&effects, &effect_lines, creases.as_ref(), creases_line)?;
-    let probes = probes::read(&cx, &raw.probes)?;
+    let (probes, body_probes) = probes::read(&cx, &raw.probes, &bodies)?;
     let integrator = integrator::read(&cx, raw.integrator.as_ref().ok_or_else(|| missing_table("integrator"))?)?;
     let output = output::read(&cx, raw.output.as_ref())?;
     Ok(Scene {
@@ -106,11 +111,13 @@ pub fn parse_in(src: &str, base: &Path) -> Result<Scene> {
         masses,
         connectors,
         loads,
+        bodies,
         gravity,
         gravity_given,
         effects,
         integrator,
         probes,
+        body_probes,
         output,
     })
 }

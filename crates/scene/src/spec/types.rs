@@ -31,6 +31,8 @@ pub struct Effects {
     pub membrane: bool,
     /// Plate bending energy.
     pub bending: bool,
+    /// The `[[bodies]]` (rigid bodies and their joints).
+    pub rigid_bodies: bool,
 }
 
 impl Default for Effects {
@@ -46,13 +48,14 @@ impl Default for Effects {
             loads: false,
             membrane: true,
             bending: true,
+            rigid_bodies: false,
         }
     }
 }
 
 impl Effects {
     /// Every effect by its `[effects]` name, with its state.
-    pub fn list(&self) -> [(&'static str, bool); 9] {
+    pub fn list(&self) -> [(&'static str, bool); 10] {
         [
             ("gravity", self.gravity),
             ("masses", self.masses),
@@ -63,6 +66,7 @@ impl Effects {
             ("loads", self.loads),
             ("membrane", self.membrane),
             ("bending", self.bending),
+            ("rigid_bodies", self.rigid_bodies),
         ]
     }
 }
@@ -264,6 +268,21 @@ pub struct ProbeSpec {
     pub nodes: NodeSet,
 }
 
+/// A probe following a body point (`[[probes]]` with `body`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct BodyProbeSpec {
+    /// Name (unique among all probes).
+    pub name: String,
+    /// Body name.
+    pub body: String,
+    /// The body point, at its initial position (m).
+    pub point: [f64; 3],
+    /// Key (`probes[2]`) and line, for build errors.
+    pub key: String,
+    /// Line.
+    pub line: usize,
+}
+
 /// Newton variant.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum NewtonKind {
@@ -353,6 +372,8 @@ pub struct Scene {
     pub connectors: Vec<ConnectorSpec>,
     /// Loads.
     pub loads: Vec<LoadSpec>,
+    /// Rigid bodies.
+    pub bodies: Vec<super::BodySpec>,
     /// Gravitational acceleration (m/s²).
     pub gravity: [f64; 3],
     /// Whether `[world] gravity` was written.
@@ -361,8 +382,10 @@ pub struct Scene {
     pub effects: Effects,
     /// Integrator.
     pub integrator: IntegratorSettings,
-    /// Probes.
+    /// Probes of nodes and fold angles.
     pub probes: Vec<ProbeSpec>,
+    /// Probes following body points (written after the node probes in probes.csv).
+    pub body_probes: Vec<BodyProbeSpec>,
     /// Output.
     pub output: OutputSettings,
 }
