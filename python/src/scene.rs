@@ -196,7 +196,7 @@ fn check_report(name: &str, built: &BuiltScene) -> serde_json::Value {
         "title": built.title,
         "dof_total": s.dof_total(),
         "dof_free": s.dof_free(),
-        "plate_elements": s.model().elements().len(),
+        "plate_elements": s.model().elements().len() - built.bodies.len(),
         "crease_tsdas": built.crease_connectors.len(),
         "connectors": s.model().connectors().len(),
         "nodes": s.model().nodes().len(),

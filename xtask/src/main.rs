@@ -2,7 +2,7 @@
 //!
 //! * `ci` — the checks CI runs: `cargo fmt --check`, `cargo clippy --all-targets -- -D warnings`,
 //!   and the test suite.
-//! * `validate [--quick] [--update-references]` — the paper's validation cases through the
+//! * `validate [--quick] [--update-references] [--payload-body]` — the paper's validation cases through the
 //!   `origami` CLI: figures in `validation/figures/` and `docs/validation.md`; `--quick` runs coarse
 //!   meshes over short spans and compares them with `validation/reference/` (exit 1 on drift);
 //!   `--update-references` regenerates those references.
@@ -28,6 +28,7 @@ mod data;
 mod fold_validation;
 mod fuzz;
 mod numerics;
+mod payload_body;
 mod peers;
 mod peers_exudyn;
 mod peers_spec;
@@ -40,7 +41,7 @@ mod validate;
 mod workprec;
 
 const USAGE: &str =
-    "usage: cargo xtask ci | validate [--quick] [--update-references] | work-precision [--quick] | stress | fuzz \
+    "usage: cargo xtask ci | validate [--quick] [--update-references] [--payload-body] | work-precision [--quick] | stress [--payload-body] | fuzz \
      [--inputs N] [--seed S] [--threads T] [--replay FILE] | speed [--baseline REV [--baseline-bin PATH]] [--quick] \
      | peers [--quick] [--steps]";
 
@@ -79,14 +80,17 @@ fn main() -> ExitCode {
                 ExitCode::FAILURE
             }
         }
-        Some("validate") if known(&["--quick", "--update-references"]) => finish(validate::main(validate::Options {
-            quick: flags.contains(&"--quick"),
-            update_references: flags.contains(&"--update-references"),
-        })),
+        Some("validate") if known(&["--quick", "--update-references", "--payload-body"]) => {
+            finish(validate::main(validate::Options {
+                quick: flags.contains(&"--quick"),
+                update_references: flags.contains(&"--update-references"),
+                payload_body_only: flags.contains(&"--payload-body"),
+            }))
+        }
         Some("work-precision") if known(&["--quick"]) => {
             finish(workprec::main(workprec::Options { quick: flags.contains(&"--quick") }))
         }
-        Some("stress") if flags.is_empty() => finish(stress::main()),
+        Some("stress") if known(&["--payload-body"]) => finish(stress::main(flags.contains(&"--payload-body"))),
         Some("fuzz") => finish(fuzz::main(&flags)),
         Some("peers") if known(&["--quick", "--steps"]) => {
             finish(peers::main(peers::Options { quick: flags.contains(&"--quick"), steps: flags.contains(&"--steps") }))

@@ -5,12 +5,14 @@
 //! `stress/fold_cases.rs` (the crease angle: through flat, nearly closed, snap-through, divergence)
 //! and `stress/step_cases.rs` (thin sheets, large steps, long runs), the document in `stress/doc.rs`.
 
+mod body_cases;
 mod doc;
 mod fold_cases;
 mod step_cases;
 
 use crate::data::Table;
 use crate::runner;
+use body_cases::bistable_snap_payload_body;
 use fold_cases::{bistable_snap, divergence, nearly_closed, snap, through_flat};
 use origami_run::{Rejection, RunStatus, RunSummary};
 use std::path::PathBuf;
@@ -211,13 +213,18 @@ fn history_difference(a: &Out, b: &Out, column: &str) -> Result<f64, String> {
     Ok(worst)
 }
 
-pub fn main() -> Result<bool, String> {
+pub fn main(payload_body_only: bool) -> Result<bool, String> {
     let bin = runner::build_cli()?;
     let work = runner::target_dir().join("stress");
     let _ = std::fs::remove_dir_all(&work);
     std::fs::create_dir_all(&work).map_err(|e| format!("{}: {e}", work.display()))?;
     let mut ctx = Ctx { bin, work, counter: 0 };
     let mut rows = Vec::new();
+    if payload_body_only {
+        // `cargo xtask stress --payload-body`: case 6b alone, docs/robustness.md untouched.
+        bistable_snap_payload_body(&mut ctx, &mut rows)?;
+        return Ok(rows.iter().all(|r| r.pass));
+    }
     let start = Instant::now();
     eprintln!("stress cases (validation/stress/):");
     through_flat(&mut ctx, &mut rows)?;
@@ -228,6 +235,7 @@ pub fn main() -> Result<bool, String> {
     long_run(&mut ctx, &mut rows)?;
     snap(&mut ctx, &mut rows)?;
     bistable_snap(&mut ctx, &mut rows)?;
+    bistable_snap_payload_body(&mut ctx, &mut rows)?;
     divergence(&mut ctx, &mut rows)?;
     eprintln!("fuzz (case 8):");
     let fuzz = crate::fuzz::run(&crate::fuzz::Options::full())?;

@@ -12,6 +12,8 @@ use toml::Value;
 pub struct Options {
     pub quick: bool,
     pub update_references: bool,
+    /// Run only the rigid-payload comparison (`--payload-body`).
+    pub payload_body_only: bool,
 }
 
 /// RK4 step of the pendulum reference (s).
@@ -621,6 +623,9 @@ pub fn main(opts: Options) -> Result<bool, String> {
     let bin = runner::build_cli()?;
     let work = runner::target_dir().join("xtask-work").join(if opts.quick { "validate-quick" } else { "validate" });
     let mut runner = Runner::new(bin, work)?;
+    if opts.payload_body_only {
+        return crate::payload_body::only(&mut runner);
+    }
     if opts.quick || opts.update_references {
         let ok = quick(&mut runner, opts.update_references)?;
         println!(
@@ -675,6 +680,7 @@ pub fn main(opts: Options) -> Result<bool, String> {
     // `general_facets*`), not here: their hand-kept section is copied so that regenerating keeps it.
     md.include(&runner::root().join("validation").join("patch-tests.md"));
     ok &= crate::fold_validation::full(&mut runner, &mut md);
+    ok &= crate::payload_body::full(&mut runner, &mut md);
     md.line(&format!(
         "_Total: {} runs, {:.0} s of simulation wall time, {:.0} s for the whole `cargo xtask validate`._",
         runner.total_runs,

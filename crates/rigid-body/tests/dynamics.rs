@@ -197,3 +197,72 @@ fn torque_free_box_keeps_energy_and_momentum_and_flips_about_its_intermediate_ax
     }
     assert!(fine.1 < coarse.1 / 3.0, "momentum drift {:e} at h/2 against {:e} at h", fine.1, coarse.1);
 }
+
+/// A sphere welded 10 mm below the tip corner of a cantilever plate (40 × 20 × 1 mm PET-like)
+/// under gravity: after 30 ms the tip has turned (the node frame is off its start by > 1e-3 rad)
+/// and the body axes turned with it, `U = F F₀ᵀ` to 1e-6 (the weld penalty's error), while the
+/// body point stayed on the node (it is the node's unknown).
+#[test]
+fn a_welded_body_turns_with_the_node_frame() {
+    use ancf_element::{PlateSection, PlateSettings};
+    let section = PlateSection::new(7.09e9, 0.187, 1e-3, 1384.0).unwrap();
+    let pm = origami_patterns::plate([0.04, 0.02], [2, 1], 90.0).unwrap().mesh().unwrap();
+    let tip = pm.set("corner-x1y0").unwrap()[0];
+    let clamped = pm.set("edge-x0").unwrap().to_vec();
+    let mut model = Model::from_sheet(pm.mesh, section, PlateSettings::default()).unwrap();
+    for n in clamped {
+        model.support(n, ancf_assembly::SupportKind::Clamped).unwrap();
+    }
+    model.set_gravity(Vec3::new(0.0, 0.0, -G)).unwrap();
+    let node = model.nodes()[tip].reference;
+    let shape = Shape::Sphere { radius: 0.005 };
+    let def = BodyDefinition {
+        properties: MassProperties::of_shape(&shape, 0.005).unwrap(),
+        center: node - Vec3::new(0.0, 0.0, 0.01),
+        shape: Some(shape),
+        attachment: Attachment::Weld(tip),
+        penalty_frequency: 2.0 * PI * 30_000.0,
+    };
+    let body = add_body(&mut model, &def).unwrap();
+    let gradients = model.gradient_slots(tip).unwrap();
+    let system = System::new(model).unwrap();
+    let frame = |full: &[Vec3]| {
+        let [rx, ry] = gradients.map(|s| s.value(full));
+        let d1 = rx.normalize();
+        let d3 = rx.cross(&ry).normalize();
+        nalgebra::Matrix3::from_columns(&[d1, d3.cross(&d1), d3])
+    };
+    let mut ws = system.workspace();
+    let q0 = system.reference_free();
+    let v0 = vec![0.0; q0.len()];
+    system.expand(&mut ws, &q0, &v0, 0.0);
+    let f0 = frame(system.full_state(&ws));
+    let mut sys = Assembled::new(system);
+    let mut integrator =
+        GeneralizedAlpha::new(&sys, 0.8, GeneralizedAlphaForm::ArnoldBruls, NewtonOptions::default()).unwrap();
+    integrator.initialize(&mut sys, 0.0, &q0, &v0).unwrap();
+    let mut last = q0.clone();
+    simulate(
+        &mut integrator,
+        &mut sys,
+        &DriverOptions::new(0.03, 5e-4),
+        |r| {
+            last.copy_from_slice(r.q);
+            ControlFlow::Continue(())
+        },
+        |_| {},
+    )
+    .unwrap();
+    sys.system.expand(&mut ws, &last, &v0, 0.03);
+    let full = sys.system.full_state(&ws).to_vec();
+    let target = frame(&full) * f0.transpose();
+    let e = body.slots(&full);
+    let axes = nalgebra::Matrix3::from_columns(&[e[1], e[2], e[3]]);
+    let turned = (target - nalgebra::Matrix3::identity()).abs().max();
+    let mismatch = (axes - target).abs().max();
+    eprintln!("welded body: node frame turned by {turned:.2e}, axes off it by {mismatch:.1e}");
+    assert!(turned > 1e-3, "the tip turned by {turned:e} only");
+    assert!(mismatch < 1e-6, "body axes off the node frame by {mismatch:e}");
+    assert!(RigidBody::rigidity_error(&e) < 1e-6);
+    assert_eq!(e[0], full[sys.system.model().nodes()[tip].position]);
+}

@@ -10,10 +10,10 @@ use rigid_body::Shape;
 use serde::Deserialize;
 use toml::{Spanned, Value};
 
-/// Default rigidity penalty frequency `ω_p / 2π` (Hz): strain `(f_load / f_p)²`, below 1e-8 for
-/// the loads of the scenes here (pendulum and corner-acceleration frequencies of a few Hz to
-/// ~10 Hz); see `docs/solver.md`, "Rigid bodies".
-pub const DEFAULT_RIGIDITY_FREQUENCY: f64 = 3000.0;
+/// Default rigidity penalty frequency `ω_p / 2π` (Hz): strain `(f_load / f_p)²`, ~1e-8 for the
+/// Miura payload (corner accelerations ~10 m/s² at a 30 mm lever, `√(a/c)/2π` ≈ 3 Hz; 3 kHz left
+/// 2.9e-6 there); see `docs/solver.md`, "Rigid bodies".
+pub const DEFAULT_RIGIDITY_FREQUENCY: f64 = 30_000.0;
 
 /// How a body's mass distribution is given.
 #[derive(Clone, Copy, Debug, PartialEq)]
