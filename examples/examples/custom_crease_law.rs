@@ -126,6 +126,8 @@ pub fn run(
         crease_connectors: creases,
         counters: Default::default(),
         fold: None,
+        bodies: vec![],
+        body_probes: vec![],
     };
     run_into(built, "custom_crease_law example", out)
 }

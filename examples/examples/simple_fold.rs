@@ -55,6 +55,7 @@ pub fn scene(elements: usize, time_step: f64, duration: f64) -> Scene {
         masses: vec![MassSpec { nodes: named("bottom-edge", "masses[0].nodes"), mass: 5.43e-3 }],
         connectors: vec![],
         loads: vec![],
+        bodies: vec![],
         gravity: [0.0, 0.0, -9.81],
         gravity_given: true,
         ground: None,
@@ -74,6 +75,7 @@ pub fn scene(elements: usize, time_step: f64, duration: f64) -> Scene {
             },
             ProbeSpec { name: "crease".into(), kind: ProbeKind::FoldAngle, nodes: named("crease", "probes[1]") },
         ],
+        body_probes: vec![],
         output: OutputSettings { frame_interval: Some(0.005), vtk: true },
     }
 }

@@ -2,7 +2,7 @@
 //!
 //! * `ci` — the checks CI runs: `cargo fmt --check`, `cargo clippy --all-targets -- -D warnings`,
 //!   and the test suite.
-//! * `validate [--quick] [--update-references] [--only fold]` — the paper's validation cases through the
+//! * `validate [--quick] [--update-references] [--only fold|payload-body]` — the paper's validation cases through the
 //!   `origami` CLI: figures in `validation/figures/` and `docs/validation.md`; `--quick` runs coarse
 //!   meshes over short spans and compares them with `validation/reference/` (exit 1 on drift);
 //!   `--update-references` regenerates those references.
@@ -29,6 +29,7 @@ mod data;
 mod fold_validation;
 mod fuzz;
 mod numerics;
+mod payload_body;
 mod peers;
 mod peers_exudyn;
 mod peers_spec;
@@ -42,7 +43,7 @@ mod validate;
 mod workprec;
 
 const USAGE: &str =
-    "usage: cargo xtask ci | validate [--quick] [--update-references] [--only fold] | work-precision [--quick] [--sizes] | stress | fuzz \
+    "usage: cargo xtask ci | validate [--quick] [--update-references] [--only fold|payload-body] | work-precision [--quick] [--sizes] | stress [--payload-body] | fuzz \
      [--inputs N] [--seed S] [--threads T] [--replay FILE] | speed [--baseline REV [--baseline-bin PATH]] [--quick] \
      | peers [--quick] [--steps]";
 
@@ -82,19 +83,21 @@ fn main() -> ExitCode {
             }
         }
         Some("validate")
-            if known(&["--quick", "--update-references", "--only", "fold"]) && validate::only_ok(&flags) =>
+            if known(&["--quick", "--update-references", "--only", "fold", "payload-body"])
+                && validate::only_ok(&flags) =>
         {
             finish(validate::main(validate::Options {
                 quick: flags.contains(&"--quick"),
                 update_references: flags.contains(&"--update-references"),
-                only_fold: flags.contains(&"--only"),
+                only_fold: flags.contains(&"fold"),
+                payload_body_only: flags.contains(&"payload-body"),
             }))
         }
         Some("work-precision") if known(&["--quick", "--sizes"]) => finish(workprec::main(workprec::Options {
             quick: flags.contains(&"--quick"),
             sizes: flags.contains(&"--sizes"),
         })),
-        Some("stress") if flags.is_empty() => finish(stress::main()),
+        Some("stress") if known(&["--payload-body"]) => finish(stress::main(flags.contains(&"--payload-body"))),
         Some("fuzz") => finish(fuzz::main(&flags)),
         Some("peers") if known(&["--quick", "--steps"]) => {
             finish(peers::main(peers::Options { quick: flags.contains(&"--quick"), steps: flags.contains(&"--steps") }))

@@ -16,17 +16,19 @@ pub struct Options {
     pub update_references: bool,
     /// `--only fold`: the FOLD sections of the full run only.
     pub only_fold: bool,
+    /// `--only payload-body`: the rigid-payload comparison only.
+    pub payload_body_only: bool,
 }
 
-/// `--only` comes with `fold` right after it (the one filter there is), `fold` only there, and
+/// The filters `--only` takes.
+const ONLY: [&str; 2] = ["fold", "payload-body"];
+
+/// `--only` comes first with one filter of [`ONLY`] right after it, a filter only there, and
 /// neither with `--quick` or `--update-references`.
 pub fn only_ok(flags: &[&str]) -> bool {
-    let at = flags.iter().position(|f| *f == "--only");
-    let fold = flags.iter().position(|f| *f == "fold");
-    match (at, fold) {
-        (None, None) => true,
-        (Some(a), Some(f)) => f == a + 1 && flags.len() == 2,
-        _ => false,
+    match flags.iter().position(|f| *f == "--only") {
+        None => !flags.iter().any(|f| ONLY.contains(f)),
+        Some(a) => a == 0 && flags.len() == 2 && ONLY.contains(&flags[1]),
     }
 }
 
@@ -640,6 +642,9 @@ pub fn main(opts: Options) -> Result<bool, String> {
     if opts.only_fold {
         return crate::fold_validation::only(&mut runner, start);
     }
+    if opts.payload_body_only {
+        return crate::payload_body::only(&mut runner);
+    }
     if opts.quick || opts.update_references {
         let ok = quick(&mut runner, opts.update_references)?;
         println!(
@@ -694,6 +699,7 @@ pub fn main(opts: Options) -> Result<bool, String> {
     // `general_facets*`), not here: their hand-kept section is copied so that regenerating keeps it.
     md.include(&runner::root().join("validation").join("patch-tests.md"));
     ok &= crate::fold_validation::full(&mut runner, &mut md);
+    ok &= crate::payload_body::full(&mut runner, &mut md);
     md.line(&format!(
         "_Total: {} runs, {:.0} s of simulation wall time, {:.0} s for the whole `cargo xtask validate`._",
         runner.total_runs,

@@ -22,6 +22,7 @@ pub(crate) struct RawEffects {
     pub membrane: V,
     pub bending: V,
     pub ground_contact: V,
+    pub rigid_bodies: V,
 }
 
 /// Read `[effects]` (absent: [`Effects::default`]): the effects and, for each in
@@ -45,6 +46,7 @@ pub(crate) fn read(cx: &Cx, raw: Option<&Spanned<RawEffects>>) -> Result<(Effect
         ("membrane", &r.membrane, d.membrane, &mut effects.membrane),
         ("bending", &r.bending, d.bending, &mut effects.bending),
         ("ground_contact", &r.ground_contact, d.ground_contact, &mut effects.ground_contact),
+        ("rigid_bodies", &r.rigid_bodies, d.rigid_bodies, &mut effects.rigid_bodies),
     ];
     for (i, (name, v, default, slot)) in fields.into_iter().enumerate() {
         *slot = cx.boolean(&format!("effects.{name}"), v, default)?;

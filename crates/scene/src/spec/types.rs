@@ -33,6 +33,8 @@ pub struct Effects {
     pub bending: bool,
     /// Contact of the sheet with the ground plane (`[world] ground`).
     pub ground_contact: bool,
+    /// The `[[bodies]]` (rigid bodies and their joints).
+    pub rigid_bodies: bool,
 }
 
 impl Default for Effects {
@@ -49,12 +51,13 @@ impl Default for Effects {
             membrane: true,
             bending: true,
             ground_contact: false,
+            rigid_bodies: false,
         }
     }
 }
 
 /// Number of effects in [`Effects::list`].
-pub const EFFECT_COUNT: usize = 10;
+pub const EFFECT_COUNT: usize = 11;
 
 impl Effects {
     /// Every effect by its `[effects]` name, with its state.
@@ -70,6 +73,7 @@ impl Effects {
             ("membrane", self.membrane),
             ("bending", self.bending),
             ("ground_contact", self.ground_contact),
+            ("rigid_bodies", self.rigid_bodies),
         ]
     }
 }
@@ -271,6 +275,21 @@ pub struct ProbeSpec {
     pub nodes: NodeSet,
 }
 
+/// A probe following a body point (`[[probes]]` with `body`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct BodyProbeSpec {
+    /// Name (unique among all probes).
+    pub name: String,
+    /// Body name.
+    pub body: String,
+    /// The body point, at its initial position (m).
+    pub point: [f64; 3],
+    /// Key (`probes[2]`) and line, for build errors.
+    pub key: String,
+    /// Line.
+    pub line: usize,
+}
+
 /// Newton variant.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum NewtonKind {
@@ -363,6 +382,8 @@ pub struct Scene {
     pub connectors: Vec<ConnectorSpec>,
     /// Loads.
     pub loads: Vec<LoadSpec>,
+    /// Rigid bodies.
+    pub bodies: Vec<super::BodySpec>,
     /// Gravitational acceleration (m/s²).
     pub gravity: [f64; 3],
     /// Whether `[world] gravity` was written.
@@ -373,8 +394,10 @@ pub struct Scene {
     pub effects: Effects,
     /// Integrator.
     pub integrator: IntegratorSettings,
-    /// Probes.
+    /// Probes of nodes and fold angles.
     pub probes: Vec<ProbeSpec>,
+    /// Probes following body points (written after the node probes in probes.csv).
+    pub body_probes: Vec<BodyProbeSpec>,
     /// Output.
     pub output: OutputSettings,
 }
