@@ -6,16 +6,16 @@
 //! and `stress/step_cases.rs` (thin sheets, large steps, long runs), `stress/contact_cases.rs` (the drop onto the ground),
 //! the document in `stress/doc.rs`.
 
-mod contact_cases;
 mod body_cases;
+mod contact_cases;
 mod doc;
 mod fold_cases;
 mod step_cases;
 
 use crate::data::Table;
 use crate::runner;
-use contact_cases::ground_drop;
 use body_cases::bistable_snap_payload_body;
+use contact_cases::ground_drop;
 use fold_cases::{bistable_snap, divergence, nearly_closed, snap, through_flat};
 use origami_run::{Rejection, RunStatus, RunSummary};
 use std::path::PathBuf;

@@ -9,8 +9,8 @@ use origami_patterns::PatternMesh;
 use std::collections::BTreeMap;
 use std::sync::Arc;
 
-mod contact;
 mod bodies;
+mod contact;
 mod creases;
 mod effects;
 mod law;
