@@ -76,12 +76,14 @@ pub fn check_scene(text: &str, base: &Path) -> Result<Tally, String> {
     match origami_scene::build(&scene) {
         Ok(built) => {
             let s = &built.system;
-            if s.dof_free() > s.dof_total() || s.model().elements().len() as u64 != scene.pattern.element_count() {
+            // Every element is a plate of the pattern or one of the rigid bodies.
+            let plates = s.model().elements().len() - built.bodies.len();
+            if s.dof_free() > s.dof_total() || plates as u64 != scene.pattern.element_count() {
                 return Err(format!(
-                    "built scene inconsistent: {} free of {} DOF, {} elements for {} expected",
+                    "built scene inconsistent: {} free of {} DOF, {} plate elements for {} expected",
                     s.dof_free(),
                     s.dof_total(),
-                    s.model().elements().len(),
+                    plates,
                     scene.pattern.element_count()
                 ));
             }
