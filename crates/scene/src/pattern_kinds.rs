@@ -93,7 +93,7 @@ mod tests {
     fn keys_keep_their_order() {
         let want = "kind size elements skew facet_length facet_width fold_angle dihedral_angle elements_per_facet \
                     cells a b gamma zigzag_fold_angle straight_fold_angle facet_inclination height invert file frame \
-                    reference element_size unit";
+                    reference element_size unit rigid_fold";
         assert_eq!(keys().join(" "), want);
     }
 

@@ -135,7 +135,11 @@ fn fold_scenes(file: &Path) -> Vec<Seed> {
     let Ok(mut table) = toml::from_str::<Table>(&text) else { return Vec::new() };
     let frame = fold_format::Fold::from_path(file).and_then(|f| f.frame(0));
     let Ok(frame) = frame else { return Vec::new() };
-    let size = frame.diagonal() * frame.metres_per_unit().unwrap_or(1e-3) / 4.0;
+    // The length of one file unit: the file's own, else the one the template chose.
+    let template_unit = table.get("pattern").and_then(|p| p.get("unit")).and_then(Value::as_str);
+    let template_unit = template_unit.and_then(|u| origami_scene::units::parse_quantity(u).ok()).map(|q| q.value);
+    let unit = frame.metres_per_unit().or(template_unit).unwrap_or(1e-3);
+    let size = frame.diagonal() * unit / 4.0;
     let name = file.file_name().map_or(String::new(), |n| n.to_string_lossy().into_owned());
     let pattern = table.get_mut("pattern").and_then(Value::as_table_mut);
     if let Some(p) = pattern {
