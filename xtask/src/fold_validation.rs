@@ -355,13 +355,16 @@ pub fn only(runner: &mut Runner, start: std::time::Instant) -> Result<bool, Stri
     Ok(ok)
 }
 
-/// `page` up to its first FOLD section heading (the whole page if it has none), then `sections`.
+/// `page` up to its first FOLD section heading (the whole page if it has none), then `sections`,
+/// then what the full run writes after the FOLD sections (the rigid-payload section), if present.
 fn splice(page: &str, sections: &str) -> String {
     let cut = [FIRST_HEADING, OLD_HEADING]
         .iter()
         .filter_map(|h| page.find(&format!("\n{h}\n")).map(|i| i + 1))
         .min()
         .unwrap_or(page.len());
+    let after = format!("\n## {}\n", crate::payload_body::HEADING);
+    let tail = page[cut..].find(&after).map_or("", |i| &page[cut + i + 1..]);
     let head = &page[..cut];
     let sep = if head.is_empty() || head.ends_with("\n\n") {
         ""
@@ -370,7 +373,8 @@ fn splice(page: &str, sections: &str) -> String {
     } else {
         "\n\n"
     };
-    format!("{head}{sep}{sections}")
+    let gap = if tail.is_empty() || sections.ends_with("\n\n") { "" } else { "\n" };
+    format!("{head}{sep}{sections}{gap}{tail}")
 }
 
 /// One quick check: (case, what, value %, limit %).
@@ -418,5 +422,8 @@ mod tests {
         let hand_kept = format!("# Validation\n\n## Patch tests\nkept\n\n{OLD_HEADING}\nnotes\n");
         assert_eq!(splice(&hand_kept, &new), format!("# Validation\n\n## Patch tests\nkept\n\n{new}"));
         assert_eq!(splice("# Validation\ntext\n", &new), format!("# Validation\ntext\n\n{new}"));
+        let payload = format!("## {}\nbody\n", crate::payload_body::HEADING);
+        let with_payload = format!("# Validation\n\n{FIRST_HEADING}\nold\n\n{payload}");
+        assert_eq!(splice(&with_payload, &new), format!("# Validation\n\n{new}\n{payload}"));
     }
 }

@@ -14,6 +14,9 @@ use crate::validate::{figure_list, figures_dir, no_frames};
 /// The body must stay rigid to this fraction of its size (issue 15).
 const RIGIDITY_LIMIT: f64 = 1e-6;
 
+/// Heading of this part's section of docs/validation.md (it follows the FOLD sections).
+pub const HEADING: &str = "Miura-ori with the payload as a rigid body (issue 15)";
+
 /// `(time, value)` of probe column `name`, one sample per time.
 fn column(run: &Run, name: &str) -> Result<(Vec<f64>, Vec<f64>), String> {
     let t = run.probes.column("time").ok_or("probes.csv has no time column")?;
@@ -63,7 +66,7 @@ fn millimetres(name: &str, (t, y): &(Vec<f64>, Vec<f64>)) -> Series {
 /// The comparison, its figure and its section; false if it could not run or the body was not
 /// rigid to [`RIGIDITY_LIMIT`].
 pub fn full(runner: &mut Runner, md: &mut Md) -> bool {
-    md.h2("Miura-ori with the payload as a rigid body (issue 15)");
+    md.h2(HEADING);
     match compare(runner, md) {
         Ok(ok) => ok,
         Err(e) => {
