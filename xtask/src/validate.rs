@@ -1,6 +1,8 @@
-//! `cargo xtask validate [--quick] [--update-references] [--only fold]`: the paper's validation
-//! cases. `--only fold` runs only the FOLD scenes' full figures and sections
-//! ([`crate::fold_validation::only`]) and puts them in place of those of docs/validation.md.
+//! `cargo xtask validate [--quick] [--update-references] [--only fold|payload-body]`: the paper's
+//! validation cases. `--only fold` runs only the FOLD scenes' full figures and sections
+//! ([`crate::fold_validation::only`]) and puts them in place of those of docs/validation.md;
+//! `--only payload-body` only the rigid-payload comparison ([`crate::payload_body::only`]).
+//! The options are read in [`options`].
 
 use crate::data::{self, Table};
 use crate::numerics::{self, compare, Difference, Pendulum};
@@ -11,26 +13,9 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 use toml::Value;
 
-pub struct Options {
-    pub quick: bool,
-    pub update_references: bool,
-    /// `--only fold`: the FOLD sections of the full run only.
-    pub only_fold: bool,
-    /// `--only payload-body`: the rigid-payload comparison only.
-    pub payload_body_only: bool,
-}
-
-/// The filters `--only` takes.
-const ONLY: [&str; 2] = ["fold", "payload-body"];
-
-/// `--only` comes first with one filter of [`ONLY`] right after it, a filter only there, and
-/// neither with `--quick` or `--update-references`.
-pub fn only_ok(flags: &[&str]) -> bool {
-    match flags.iter().position(|f| *f == "--only") {
-        None => !flags.iter().any(|f| ONLY.contains(f)),
-        Some(a) => a == 0 && flags.len() == 2 && ONLY.contains(&flags[1]),
-    }
-}
+#[path = "validate_options.rs"]
+mod options;
+pub use options::{only_ok, Options};
 
 /// RK4 step of the pendulum reference (s).
 const RK4_STEP: f64 = 1e-5;
