@@ -288,6 +288,14 @@ impl SparseCholesky {
     /// Numeric LLᵀ of `½(S + Sᵀ)` for the values `values` on the full pattern given to `new`.
     /// Allocates nothing. A non-positive pivot gives [`SolverError::NotPositiveDefinite`].
     pub fn factorize(&mut self, values: &[f64]) -> Result<(), SolverError> {
+        self.symmetrize(values);
+        self.factorize_symmetrized()
+    }
+
+    /// First half of [`factorize`](Self::factorize): drops the held factor, stores `½(S + Sᵀ)`
+    /// of `values` and returns its relative skew (also [`last_relative_skew`](Self::last_relative_skew)),
+    /// so a caller can decline the numeric factorization of a matrix that is far from symmetric.
+    pub fn symmetrize(&mut self, values: &[f64]) -> f64 {
         self.factored = false;
         let (mut skew, mut size) = (0.0f64, 0.0f64);
         for (out, &[k, kt]) in self.lower_values.iter_mut().zip(&self.lower_source) {
@@ -296,6 +304,12 @@ impl SparseCholesky {
             size = size.max(values[k].abs());
         }
         self.last_skew = if size > 0.0 { skew / size } else { 0.0 };
+        self.last_skew
+    }
+
+    /// Second half of [`factorize`](Self::factorize): the numeric LLᵀ of the matrix stored by
+    /// the last [`symmetrize`](Self::symmetrize).
+    pub fn factorize_symmetrized(&mut self) -> Result<(), SolverError> {
         let sym = SymbolicSparseColMatRef::new_checked(self.n, self.n, &self.lower_col_ptr, None, &self.lower_row_idx);
         let a = SparseColMatRef::new(sym, &self.lower_values);
         let stack = MemStack::new(&mut self.scratch);

@@ -166,17 +166,21 @@ impl IterationSolver {
         self.counts.factorizations += 1;
         self.norm1 = norm1(&self.col_ptr, values);
         if let Some(ch) = self.cholesky.as_mut() {
-            let result = ch.factorize(values);
-            self.max_skew = self.max_skew.max(ch.last_relative_skew());
-            match result {
-                Ok(()) if ch.last_relative_skew() > SKEW_LIMIT => self.counts.lu_fallbacks += 1,
-                Ok(()) => {
-                    self.counts.cholesky += 1;
-                    self.path = Some(FactorPath::Cholesky);
-                    return Ok(());
+            let skew = ch.symmetrize(values);
+            self.max_skew = self.max_skew.max(skew);
+            // A matrix far from symmetric goes to LU without a numeric Cholesky it would not use.
+            if skew > SKEW_LIMIT {
+                self.counts.lu_fallbacks += 1;
+            } else {
+                match ch.factorize_symmetrized() {
+                    Ok(()) => {
+                        self.counts.cholesky += 1;
+                        self.path = Some(FactorPath::Cholesky);
+                        return Ok(());
+                    }
+                    Err(SolverError::NotPositiveDefinite(_)) => self.counts.lu_fallbacks += 1,
+                    Err(e) => return Err(e),
                 }
-                Err(SolverError::NotPositiveDefinite(_)) => self.counts.lu_fallbacks += 1,
-                Err(e) => return Err(e),
             }
         }
         let lu = match self.lu.as_mut() {
