@@ -5,20 +5,14 @@
 use origami_scene::{build, parse, SceneError};
 
 mod common;
-use common::line_of;
+use common::{line_of, PET_SHEET};
 
 /// A 20 mm square plate clamped at one edge (the sheet a scene needs) and a 30 g steel sphere
 /// on a ball joint: `attach` and the extra body keys are spliced in.
 fn scene(body: &str, effects: &str) -> String {
     format!(
         r#"title = "body test"
-[sheet]
-youngs_modulus = "7.09 GPa"
-poisson_ratio = 0.187
-thickness = "0.127 mm"
-density = "1384 kg/m^3"
-
-[pattern]
+{PET_SHEET}[pattern]
 kind = "plate"
 size = ["20 mm", "20 mm"]
 elements = [2, 2]
