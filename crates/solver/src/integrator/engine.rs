@@ -6,7 +6,7 @@
 use std::time::Instant;
 
 use super::mean_value::MeanValue;
-use super::newton::AttemptError;
+use super::newton::{AttemptError, PredictorRefresh};
 use super::{Counters, ImplicitScheme, Integrator, NewtonOptions, NewtonStrategy, StepStart, StepStats};
 use crate::iteration_solver::IterationSolver;
 use crate::linear::IterationCoefficients;
@@ -74,9 +74,8 @@ pub struct ImplicitIntegrator<S> {
     pub(super) res_diag: Vec<f64>,
     /// Step size the held factorization of S belongs to.
     pub(super) factor_h: Option<f64>,
-    /// Refresh the tangent at the next step's first iteration (modified Newton: the last step
-    /// contracted slowly on its factorization, [`SLOW_STEP_ITERATIONS`](super::newton::SLOW_STEP_ITERATIONS)).
-    pub(super) refresh_next: bool,
+    /// Which steps start on a fresh tangent (modified Newton, [`PredictorRefresh`]).
+    pub(super) predictor_refresh: PredictorRefresh,
     /// Time before the last accepted step, while that step can still be reverted.
     t_prev: Option<f64>,
     pub(super) counters: Counters,
@@ -123,7 +122,7 @@ impl<S: ImplicitScheme> ImplicitIntegrator<S> {
             dq: z(),
             res_diag: z(),
             factor_h: None,
-            refresh_next: false,
+            predictor_refresh: PredictorRefresh::default(),
             t_prev: None,
             counters: Counters::default(),
         })

@@ -23,6 +23,65 @@ use crate::{NewtonFailure, SecondOrderSystem};
 /// often that the tangents cost more than the iterations saved (docs/performance.md).
 pub(crate) const SLOW_STEP_ITERATIONS: usize = 4;
 
+/// Longest run of steps that start on a fresh tangent after inherited factorizations kept failing
+/// ([`PredictorRefresh`]): at most every this many steps modified Newton tries the previous step's
+/// factorization again.
+pub(crate) const MAX_PREDICTOR_RUN: usize = 8;
+
+/// When modified Newton forms a fresh tangent at a step's first iteration, at the predictor.
+///
+/// A step that started on the factorization it inherited from the previous step and still had to
+/// refresh it within the step (its contraction was too slow) shows that factorizations do not
+/// survive a step at the current step size — on the README main job at 0.25 ms the payload's
+/// axial vibration on the membrane (≈ 1.4 kHz) changes the geometric stiffness that fast. Starting
+/// the next steps on a fresh tangent then saves the iterations the stale one would waste before its
+/// refresh. The run of such steps doubles while inherited factorizations keep failing (1, 2, 4, …,
+/// [`MAX_PREDICTOR_RUN`]) and ends when one survives a step; the [`SLOW_STEP_ITERATIONS`] rule
+/// adds a single step.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub(crate) struct PredictorRefresh {
+    /// Steps still to start on a fresh tangent.
+    remaining: usize,
+    /// Length of the current run.
+    run: usize,
+}
+
+impl PredictorRefresh {
+    /// Whether the step about to start forms its tangent at the predictor (counts the step).
+    pub(crate) fn take(&mut self) -> bool {
+        let fresh = self.remaining > 0;
+        self.remaining = self.remaining.saturating_sub(1);
+        fresh
+    }
+
+    /// After a converged modified-Newton step: `inherited` — it started on the previous step's
+    /// factorization; `refreshed` — it formed a tangent after all; `slow` — it took
+    /// [`SLOW_STEP_ITERATIONS`] or more iterations on its last factorization.
+    pub(crate) fn converged(&mut self, inherited: bool, refreshed: bool, slow: bool) {
+        if inherited && refreshed {
+            self.run = (2 * self.run).clamp(1, MAX_PREDICTOR_RUN);
+            self.remaining = self.run;
+        } else {
+            if inherited {
+                self.run = 0;
+            }
+            if slow {
+                self.remaining = self.remaining.max(1);
+            }
+        }
+    }
+}
+
+/// A converging iteration on a factorization formed within the attempt: increments that contract
+/// at least this fast (`‖Δq_k‖ ≤ 0.1 ‖Δq_{k−1}‖`) bound the error left in `q_{k+1}` by
+/// `‖Δq_k‖ ρ/(1 − ρ) ≤ 0.11 ‖Δq_k‖`, a ninth of the increment test's tolerance
+/// ([`Iteration::converged`]).
+pub(crate) const FRESH_CONTRACTION: f64 = 0.1;
+
+/// How far above its tolerance the mass-scaled residual may be when [`FRESH_CONTRACTION`]
+/// decides convergence.
+pub(crate) const FRESH_RESIDUAL_SLACK: f64 = 100.0;
+
 /// Where and how a step of size `h` evaluates and linearises its balance.
 struct StepPoint {
     /// Coefficients of S (without the mean-value `μ` term).
@@ -43,6 +102,15 @@ struct Iteration {
     refresh_after: usize,
     /// Form and factorize a tangent at the next iteration (modified Newton).
     refresh: bool,
+    /// The attempt started on the factorization the previous step left (modified Newton).
+    inherited: bool,
+    /// An inherited factorization was refreshed during the attempt.
+    refreshed: bool,
+    /// A tangent was formed and factorized within the attempt.
+    formed: bool,
+    /// The contraction may decide convergence ([`FRESH_CONTRACTION`]; not for the mean-value
+    /// balance, whose energy statement holds to the residual left).
+    contraction_test: bool,
     /// Set when the last fresh-tangent update predicts convergence within the next update: that
     /// iteration then reuses the held factorization instead of forming and factorizing a tangent
     /// only to confirm convergence.
@@ -75,6 +143,10 @@ impl Iteration {
             contraction_limit,
             refresh_after,
             refresh,
+            inherited: !full && !refresh,
+            refreshed: false,
+            formed: false,
+            contraction_test: true,
             predicted_converged: false,
             last_increment: f64::INFINITY,
             iters_on_factor: 0,
@@ -125,6 +197,8 @@ impl Iteration {
 
     /// A fresh factorization restarts the contraction estimate.
     fn factorized(&mut self) {
+        self.refreshed = self.inherited;
+        self.formed = true;
         self.refresh = false;
         self.iters_on_factor = 0;
         self.prev_increment = f64::INFINITY;
@@ -136,8 +210,28 @@ impl Iteration {
         !self.full && self.iters_on_factor + 1 >= SLOW_STEP_ITERATIONS
     }
 
+    /// Both tests hold: the scaled increment and the mass-scaled residual. The residual test
+    /// guards against the false convergence of a stale factorization, whose small increments
+    /// can hide a residual in a soft mode (docs/solver.md); on a factorization formed within
+    /// the attempt whose increments contract by [`FRESH_CONTRACTION`] the increment is itself a
+    /// reliable error bound, and the residual only has to lie within
+    /// [`FRESH_RESIDUAL_SLACK`] of its tolerance (not with the mean-value balance: its energy
+    /// balance holds to the residual, so there the residual test always decides). That saves the iteration which, on the stiff
+    /// gradient DOFs of a sheet under a payload, only drives the residual from a few times its
+    /// tolerance below it after the solution has stopped changing (README main job at 0.25 ms:
+    /// increments 3e-8 against a tolerance of 1e-6 while the residual is 3e-6).
     fn converged(&self, options: &NewtonOptions) -> bool {
-        self.increment <= options.increment_tolerance && self.residual <= options.residual_tolerance
+        if self.increment > options.increment_tolerance {
+            return false;
+        }
+        if self.residual <= options.residual_tolerance {
+            return true;
+        }
+        let contracting = self.increment <= FRESH_CONTRACTION * self.prev_increment;
+        self.contraction_test
+            && self.formed
+            && contracting
+            && self.residual <= FRESH_RESIDUAL_SLACK * options.residual_tolerance
     }
 
     /// After an unconverged update: predicts convergence, and counts growth (full Newton) or
@@ -186,8 +280,9 @@ impl<S: ImplicitScheme> ImplicitIntegrator<S> {
             shift,
             factor: self.scheme.jacobian_factor(),
         };
-        let mut st = Iteration::new(strategy, self.factor_h != Some(h) || self.refresh_next);
-        self.refresh_next = false;
+        let fresh = self.predictor_refresh.take();
+        let mut st = Iteration::new(strategy, self.factor_h != Some(h) || fresh);
+        st.contraction_test = self.mean.is_none();
         self.scheme.predict(h, &self.now.start(self.t), &mut self.trial.q);
         for it in 1..=self.options.max_iterations {
             let tangent = st.wants_tangent(self.lu.is_factored());
@@ -215,7 +310,9 @@ impl<S: ImplicitScheme> ImplicitIntegrator<S> {
             stats.residual = st.residual;
             stats.increment = st.increment;
             if st.converged(&self.options) {
-                self.refresh_next = st.slow_on_held_factorization();
+                if !st.full {
+                    self.predictor_refresh.converged(st.inherited, st.refreshed, st.slow_on_held_factorization());
+                }
                 self.finish(h);
                 return Ok(());
             }
@@ -384,4 +481,62 @@ impl<S: ImplicitScheme> ImplicitIntegrator<S> {
 /// DOFs, the false convergence of modified Newton on a stiff rotating link, docs/solver.md).
 fn residual_stiffness_weight(residual_tolerance: f64) -> f64 {
     (100.0 * f64::EPSILON / residual_tolerance).min(1.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn takes(p: &mut PredictorRefresh) -> usize {
+        (0..2 * MAX_PREDICTOR_RUN).take_while(|_| p.take()).count()
+    }
+
+    #[test]
+    fn predictor_runs_double_while_inherited_factorizations_fail_and_end_when_one_survives() {
+        let mut p = PredictorRefresh::default();
+        assert_eq!(takes(&mut p), 0);
+        for run in [1, 2, 4, 8, 8] {
+            p.converged(true, true, false);
+            assert_eq!(takes(&mut p), run);
+        }
+        // An inherited factorization that survives ends the run; the slow rule adds one step.
+        p.converged(true, false, false);
+        assert_eq!(takes(&mut p), 0);
+        p.converged(true, true, false);
+        assert_eq!(takes(&mut p), 1);
+        p.converged(false, false, true);
+        assert_eq!(takes(&mut p), 1);
+        // A step that started on a fresh tangent leaves the run as it is.
+        p.converged(true, true, false);
+        p.converged(false, false, false);
+        assert_eq!(takes(&mut p), 2);
+    }
+
+    #[test]
+    fn a_fast_contraction_on_a_fresh_factorization_decides_convergence_and_nothing_else_does() {
+        let options = NewtonOptions { increment_tolerance: 1e-6, residual_tolerance: 1e-6, ..NewtonOptions::default() };
+        let converging = || {
+            let mut st = Iteration::new(NewtonOptions::default().strategy, false);
+            (st.formed, st.increment, st.prev_increment, st.residual) = (true, 3e-8, 1.6e-6, 3e-6);
+            st
+        };
+        assert!(converging().converged(&options));
+        type Change = fn(&mut Iteration);
+        let cases: [(&str, Change); 5] = [
+            ("stale factorization", |st| st.formed = false),
+            ("slow contraction", |st| st.prev_increment = 2e-7),
+            ("residual beyond the slack", |st| st.residual = 2e-4),
+            ("increment above the tolerance", |st| st.increment = 2e-6),
+            ("mean-value balance", |st| st.contraction_test = false),
+        ];
+        for (what, change) in cases {
+            let mut st = converging();
+            change(&mut st);
+            assert!(!st.converged(&options), "{what}");
+        }
+        // Both tests met: converged whatever the contraction.
+        let mut st = converging();
+        (st.formed, st.residual) = (false, 5e-7);
+        assert!(st.converged(&options));
+    }
 }
