@@ -21,11 +21,17 @@ pub struct Options {
     pub baseline_bin: Option<PathBuf>,
 }
 
-/// The scenes timed: file, position probe, what it is.
-const CASES: [(&str, &str, &str); 3] = [
-    ("simple-fold.toml", "marker", "README main job: simple fold, 4×4 per facet, 0.5 s"),
-    ("miura-2x2.toml", "payload", "Miura-ori paper scene, 2×2 cells, 3×3 per facet, 0.5 s"),
-    ("soft-pendulum.toml", "tip", "soft plate pendulum (seed §4.1)"),
+/// A longer step than the scene's, to show what accuracy costs in time: this tree runs the scene
+/// with `integrator.time_step` set to it, the baseline the scene as it is.
+type StepOverride = Option<&'static str>;
+
+/// The scenes timed: file, position probe, what it is, and a step override.
+const CASES: [(&str, &str, &str, StepOverride); 5] = [
+    ("simple-fold.toml", "marker", "README main job: simple fold, 4×4 per facet, 0.5 s", None),
+    ("simple-fold.toml", "marker", "README main job at 0.25 ms (baseline at the scene's 0.1 ms)", Some("0.25 ms")),
+    ("miura-2x2.toml", "payload", "Miura-ori paper scene, 2×2 cells, 3×3 per facet, 0.5 s", None),
+    ("miura-2x2.toml", "payload", "Miura-ori paper scene at 0.25 ms (baseline at the scene's 0.1 ms)", Some("0.25 ms")),
+    ("soft-pendulum.toml", "tip", "soft plate pendulum (seed §4.1)", None),
 ];
 
 /// Builds `rev` from a detached worktree under `target/baseline/`; the binary's path.
@@ -143,9 +149,13 @@ pub fn main(opts: Options) -> Result<bool, String> {
         "| scene | DOF | steps | Newton its | factorizations | wall (s) | baseline wall (s) | speed-up | history difference (of range) |"
     );
     let _ = writeln!(md, "|---|---|---|---|---|---|---|---|---|");
-    for (file, probe, what) in CASES {
+    for (file, probe, what, step) in CASES {
         let table = scene(file, opts.quick)?;
-        let now = current.run(file, &table)?;
+        let mut own = table.clone();
+        if let Some(step) = step {
+            data::set_key(&mut own, "integrator.time_step", toml::Value::String(step.into()));
+        }
+        let now = current.run(file, &own)?;
         let (base_wall, ratio, diff) = match baseline.as_mut() {
             Some((_, b)) => {
                 let old = b.run(file, &table)?;
