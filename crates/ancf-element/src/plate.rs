@@ -13,6 +13,7 @@
 //! `K = Σ_g W_g (A_g ⊗ I₃)ᵀ H_g (A_g ⊗ I₃)`; this file the section law, the element, and the energy
 //! and internal force (Eqs. 6, 9).
 
+mod block;
 mod gauss_point;
 mod hessian;
 mod tangent;
@@ -20,7 +21,8 @@ mod tangent;
 use crate::quadrature::GaussOrder;
 use crate::shape::{ShapeValues, SLOTS};
 use crate::{ElasticEnergy, Element, ElementError, SlotKind, Vec3};
-use gauss_point::{dot12, GaussPoint, PointState};
+use block::{lane, set_lane, sum_lanes, GaussBlock, LANES};
+use gauss_point::{dot12, GaussPoint, PointState, ROW_CHI, ROW_SX, ROW_SY, U_ROWS};
 use hessian::density_hessian;
 use nalgebra::{Matrix3, Vector3};
 use tangent::TangentAccumulator;
@@ -118,6 +120,8 @@ pub struct ThinPlate {
     settings: PlateSettings,
     reference: [Vec3; SLOTS],
     gauss: Vec<GaussPoint>,
+    /// The `A_g` of `gauss` interleaved by blocks of [`LANES`] points.
+    blocks: Vec<GaussBlock>,
     membrane_matrix: Matrix3<f64>,
     bending_matrix: Matrix3<f64>,
     /// Scalar consistent mass `ρ ∫ s_k s_l dV_o` (Eq. 5).
@@ -177,6 +181,7 @@ impl ThinPlate {
             section,
             settings,
             reference: *reference,
+            blocks: GaussBlock::blocks(&gauss),
             gauss,
             membrane_matrix: section.membrane_matrix(),
             bending_matrix: section.bending_matrix(),
@@ -235,42 +240,86 @@ impl ThinPlate {
     }
 
     /// Energy, and optionally its gradient and Hessian, for the given terms. `force` (12 slots) and
-    /// `tangent` (36×36 row-major) are overwritten when given. Allocates nothing.
+    /// `tangent` (36×36 row-major) are overwritten when given. Allocates nothing. On x86-64 CPUs
+    /// with AVX the same code runs with 4-wide vectors, chosen at run time.
     pub fn evaluate(
         &self,
         e: &[Vec3],
         terms: PlateTerms,
-        mut force: Option<&mut [Vec3]>,
+        force: Option<&mut [Vec3]>,
         tangent: Option<&mut [f64]>,
     ) -> ElasticEnergy {
         debug_assert!(e.len() == SLOTS);
-        if let Some(f) = force.as_deref_mut() {
-            f[..SLOTS].iter_mut().for_each(|v| *v = Vec3::zeros());
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx") {
+            // SAFETY: the CPU supports AVX (checked just above).
+            return unsafe { self.evaluate_avx(e, terms, force, tangent) };
         }
+        self.evaluate_any(e, terms, force, tangent)
+    }
+
+    /// [`Self::evaluate`] compiled for 4-wide vectors (the same IEEE operations in the same order:
+    /// no FMA, no reassociation).
+    ///
+    /// # Safety
+    /// The CPU must support AVX.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx")]
+    unsafe fn evaluate_avx(
+        &self,
+        e: &[Vec3],
+        terms: PlateTerms,
+        force: Option<&mut [Vec3]>,
+        tangent: Option<&mut [f64]>,
+    ) -> ElasticEnergy {
+        self.evaluate_any(e, terms, force, tangent)
+    }
+
+    /// Energy (Eq. 6), force (Eq. 9) and tangent, block of Gauss points by block: `u` of the block
+    /// in one product, the section law per point, the force back-projected in one product.
+    #[inline(always)]
+    fn evaluate_any(
+        &self,
+        e: &[Vec3],
+        terms: PlateTerms,
+        force: Option<&mut [Vec3]>,
+        tangent: Option<&mut [f64]>,
+    ) -> ElasticEnergy {
         let mut stiffness = tangent.is_some().then(TangentAccumulator::new);
+        let mut slot_forces = force.is_some().then_some([[[0.0; LANES]; 3]; SLOTS]);
         let (ee, ek) = (&self.membrane_matrix, &self.bending_matrix);
         let mut energy = ElasticEnergy::default();
-        for gp in &self.gauss {
-            let w = gp.weight;
-            let st = gp.state(e, terms.bending);
-            let eps = Vector3::from(st.strain);
-            let sig = ee * eps; // 2nd Piola–Kirchhoff stress (per volume)
-            let kap = Vector3::from(st.curvature);
-            let mu = ek * kap; // moment per volume
+        for block in &self.blocks {
+            let u = block.project(e);
+            let mut g = [[[0.0; LANES]; 3]; U_ROWS];
+            for l in 0..block.len {
+                let gp = &self.gauss[block.first + l];
+                let st = gp.state(&lane(&u, l), terms.bending);
+                let eps = Vector3::from(st.strain);
+                let sig = ee * eps; // 2nd Piola–Kirchhoff stress (per volume)
+                let kap = Vector3::from(st.curvature);
+                let mu = ek * kap; // moment per volume
 
-            // Eq. 6 in material-frame Voigt form.
-            if terms.membrane {
-                energy.membrane += 0.5 * w * eps.dot(&sig);
+                // Eq. 6 in material-frame Voigt form.
+                if terms.membrane {
+                    energy.membrane += 0.5 * gp.weight * eps.dot(&sig);
+                }
+                if terms.bending {
+                    energy.bending += 0.5 * gp.weight * kap.dot(&mu);
+                }
+                if slot_forces.is_some() {
+                    set_lane(&mut g, l, &Self::density_gradient(gp, &st, (&sig, &mu), terms));
+                }
+                if let Some(acc) = stiffness.as_mut() {
+                    acc.add(&gp.a, &density_hessian(gp, &st, (&sig, &mu), (ee, ek), terms));
+                }
             }
-            if terms.bending {
-                energy.bending += 0.5 * w * kap.dot(&mu);
+            if let Some(fl) = slot_forces.as_mut() {
+                block.back_project(&g, fl);
             }
-            if let Some(f) = force.as_deref_mut() {
-                Self::add_force(gp, &st, (&sig, &mu), terms, f);
-            }
-            if let Some(acc) = stiffness.as_mut() {
-                acc.add(&gp.a, &density_hessian(gp, &st, (&sig, &mu), (ee, ek), terms));
-            }
+        }
+        if let (Some(fl), Some(f)) = (slot_forces, force) {
+            sum_lanes(&fl, f);
         }
         if let (Some(acc), Some(kt)) = (stiffness, tangent) {
             acc.write(kt);
@@ -278,30 +327,34 @@ impl ThinPlate {
         energy
     }
 
-    /// Adds one Gauss point's share `W_g (A_g ⊗ I₃)ᵀ ∂W/∂u` of the internal force `F = ∂U/∂e`
-    /// (Eq. 9 with `Q_s = −F`; design note §4.5), the membrane part written through `d₁, d₂`.
-    fn add_force(
+    /// `W_g ∂W/∂u`, one Gauss point's share of the internal force `F = ∂U/∂e = Σ_g W_g (A_g ⊗ I₃)ᵀ
+    /// ∂W/∂u` (Eq. 9 with `Q_s = −F`; design note §4.5). Membrane: `∂W/∂f₁ = σ₁₁ f₁ + σ₁₂ f₂`,
+    /// `∂W/∂f₂ = σ₁₂ f₁ + σ₂₂ f₂` taken back through `f₁ = P₁₁ r_x`, `f₂ = P₁₂ r_x + P₂₂ r_y`;
+    /// bending: `r_y × w_μ` on `r_x`, `w_μ × r_x` on `r_y`, `μ_i n̂` on `ρ_i`.
+    #[inline(always)]
+    fn density_gradient(
         gp: &GaussPoint,
         st: &PointState,
         (sig, mu): (&Vector3<f64>, &Vector3<f64>),
         terms: PlateTerms,
-        f: &mut [Vec3],
-    ) {
-        let nh = st.unit_normal;
-        let w_mu = st.tangential(&st.rho_mu(mu));
-        let ry_w = st.ry.cross(&w_mu);
-        let w_rx = w_mu.cross(&st.rx);
-        for k in 0..SLOTS {
-            let mut fk = Vec3::zeros();
-            if terms.membrane {
-                fk += (sig[0] * gp.d1[k] + sig[2] * gp.d2[k]) * st.f1 + (sig[2] * gp.d1[k] + sig[1] * gp.d2[k]) * st.f2;
-            }
-            if terms.bending {
-                let chi_mu = mu[0] * gp.chi(0)[k] + mu[1] * gp.chi(1)[k] + mu[2] * gp.chi(2)[k];
-                fk += chi_mu * nh + gp.sx()[k] * ry_w + gp.sy()[k] * w_rx;
-            }
-            f[k] += gp.weight * fk;
+    ) -> [Vec3; U_ROWS] {
+        let mut g = [Vec3::zeros(); U_ROWS];
+        if terms.membrane {
+            let [p11, p12, p22] = gp.p;
+            let n1 = st.f1 * sig[0] + st.f2 * sig[2];
+            let n2 = st.f1 * sig[2] + st.f2 * sig[1];
+            g[ROW_SX] = n1 * p11 + n2 * p12;
+            g[ROW_SY] = n2 * p22;
         }
+        if terms.bending {
+            let w_mu = st.tangential(&st.rho_mu(mu));
+            g[ROW_SX] += st.ry.cross(&w_mu);
+            g[ROW_SY] += w_mu.cross(&st.rx);
+            for i in 0..3 {
+                g[ROW_CHI + i] = st.unit_normal * mu[i];
+            }
+        }
+        g.map(|v| v * gp.weight)
     }
 }
 

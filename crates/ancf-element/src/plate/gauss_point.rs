@@ -28,9 +28,6 @@ pub(super) struct GaussPoint {
     /// `A_g`: rows `s_x`, `s_y`, then the material-frame curvature operators `χ_i` (Voigt rows
     /// K₁₁, K₂₂, 2K₁₂ of `Pᵀ b P`, corrected Eq. 8).
     pub(super) a: [[f64; SLOTS]; U_ROWS],
-    /// Material-frame first derivatives `d₁ = P₁₁ s_x`, `d₂ = P₁₂ s_x + P₂₂ s_y`.
-    pub(super) d1: [f64; SLOTS],
-    pub(super) d2: [f64; SLOTS],
     /// Reference curvature `κ_o` (zero for flat facets).
     pub(super) reference_curvature: [f64; 3],
 }
@@ -101,13 +98,9 @@ impl GaussPoint {
             weight: w * a * b * j0 * t,
             p: [p11, p12, p22],
             a: [sv.sx, sv.sy, [0.0; SLOTS], [0.0; SLOTS], [0.0; SLOTS]],
-            d1: [0.0; SLOTS],
-            d2: [0.0; SLOTS],
             reference_curvature: [0.0; 3],
         };
         for k in 0..SLOTS {
-            gp.d1[k] = p11 * sv.sx[k];
-            gp.d2[k] = p12 * sv.sx[k] + p22 * sv.sy[k];
             // κ_loc = Pᵀ b P in Voigt form (corrected Eq. 8).
             gp.a[ROW_CHI][k] = p11 * p11 * sv.sxx[k];
             gp.a[ROW_CHI + 1][k] = p12 * p12 * sv.sxx[k] + 2.0 * p12 * p22 * sv.sxy[k] + p22 * p22 * sv.syy[k];
@@ -120,10 +113,12 @@ impl GaussPoint {
     }
 
     /// `∂s_k/∂x`.
+    #[cfg(test)]
     pub(super) fn sx(&self) -> &[f64; SLOTS] {
         &self.a[ROW_SX]
     }
     /// `∂s_k/∂y`.
+    #[cfg(test)]
     pub(super) fn sy(&self) -> &[f64; SLOTS] {
         &self.a[ROW_SY]
     }
@@ -132,32 +127,33 @@ impl GaussPoint {
         &self.a[ROW_CHI + i]
     }
 
-    /// Current kinematics (§4.3): material-frame gradient `F = [f₁ f₂]`, Green–Lagrange strain,
-    /// and with `bending` also `r_x`, `r_y`, `n̂`, `ρ_i` and the curvature `κ`.
-    pub(super) fn state(&self, e: &[Vec3], bending: bool) -> PointState {
-        let f1 = dot12(&self.d1, e);
-        let f2 = dot12(&self.d2, e);
+    /// Current kinematics (§4.3) from `u = (r_x, r_y, ρ₁, ρ₂, ρ₃) = (A_g ⊗ I₃) e`: the
+    /// material-frame gradient `F = [f₁ f₂] = [r_x r_y] P`, the Green–Lagrange strain, and with
+    /// `bending` also `n̂`, `ρ_i` and the curvature `κ`.
+    pub(super) fn state(&self, u: &[Vec3; U_ROWS], bending: bool) -> PointState {
+        let [p11, p12, p22] = self.p;
+        let (rx, ry) = (u[ROW_SX], u[ROW_SY]);
+        let f1 = rx * p11;
+        let f2 = rx * p12 + ry * p22;
         // Green–Lagrange strain in the material frame (Eq. 4, corrected): ε = ½(FᵀF − I), F = [r_x r_y] P.
         let strain = [0.5 * (f1.dot(&f1) - 1.0), 0.5 * (f2.dot(&f2) - 1.0), f1.dot(&f2)];
         let mut s = PointState {
             f1,
             f2,
             strain,
-            rx: Vec3::zeros(),
-            ry: Vec3::zeros(),
+            rx,
+            ry,
             normal_norm: 1.0,
             unit_normal: Vec3::z(),
             rho: [Vec3::zeros(); 3],
             curvature: [0.0; 3],
         };
         if bending {
-            s.rx = dot12(self.sx(), e);
-            s.ry = dot12(self.sy(), e);
-            let n = s.rx.cross(&s.ry);
+            let n = rx.cross(&ry);
             s.normal_norm = n.norm();
             s.unit_normal = n / s.normal_norm;
             for i in 0..3 {
-                s.rho[i] = dot12(self.chi(i), e);
+                s.rho[i] = u[ROW_CHI + i];
                 // κ = change of the second fundamental form in the material frame (Eq. 8, corrected).
                 s.curvature[i] = s.rho[i].dot(&s.unit_normal) - self.reference_curvature[i];
             }
