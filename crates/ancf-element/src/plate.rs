@@ -8,7 +8,9 @@
 //! cross products of current vectors, so the energy is objective and zero for any reference shape.
 //!
 //! Where things are: `gauss_point` holds the per-Gauss-point reference data (including the 5×12
-//! matrix `A_g` with `u = (r_x, r_y, ρ₁, ρ₂, ρ₃) = (A_g ⊗ I₃) e`) and the current kinematics;
+//! matrix `A_g` with `u = (r_x, r_y, ρ₁, ρ₂, ρ₃) = (A_g ⊗ I₃) e`) and one point's kinematics;
+//! `block` the `A_g` of four points interleaved, for the products `u = (A_g ⊗ I₃) e` and
+//! `F = Σ_g (A_g ⊗ I₃)ᵀ g`; `lanes` the kinematics, section law and `∂W/∂u` of four points at once;
 //! `hessian` the Hessian `H_g` of the Gauss-point energy density in `u`; `tangent` the assembly
 //! `K = Σ_g W_g (A_g ⊗ I₃)ᵀ H_g (A_g ⊗ I₃)`; this file the section law, the element, and the energy
 //! and internal force (Eqs. 6, 9).
@@ -16,15 +18,17 @@
 mod block;
 mod gauss_point;
 mod hessian;
+mod lanes;
 mod tangent;
 
 use crate::quadrature::GaussOrder;
 use crate::shape::{ShapeValues, SLOTS};
 use crate::{ElasticEnergy, Element, ElementError, SlotKind, Vec3};
-use block::{lane, set_lane, sum_lanes, GaussBlock, LANES};
-use gauss_point::{dot12, GaussPoint, PointState, ROW_CHI, ROW_SX, ROW_SY, U_ROWS};
+use block::{sum_lanes, GaussBlock, LANES};
+use gauss_point::{dot12, GaussPoint, U_ROWS};
 use hessian::density_hessian;
-use nalgebra::{Matrix3, Vector3};
+use lanes::{half_dot, lane3, section_law, BlockState};
+use nalgebra::Matrix3;
 use tangent::TangentAccumulator;
 
 /// Number of scalar DOF of one plate (12 slots × 3).
@@ -276,7 +280,8 @@ impl ThinPlate {
     }
 
     /// Energy (Eq. 6), force (Eq. 9) and tangent, block of Gauss points by block: `u` of the block
-    /// in one product, the section law per point, the force back-projected in one product.
+    /// in one product, kinematics, section law and `∂W/∂u` lane-wise (`plate::lanes`), the force
+    /// back-projected in one product.
     #[inline(always)]
     fn evaluate_any(
         &self,
@@ -288,34 +293,27 @@ impl ThinPlate {
         let mut stiffness = tangent.is_some().then(TangentAccumulator::new);
         let mut slot_forces = force.is_some().then_some([[[0.0; LANES]; 3]; SLOTS]);
         let (ee, ek) = (&self.membrane_matrix, &self.bending_matrix);
-        let mut energy = ElasticEnergy::default();
+        let (mut membrane, mut bending) = ([0.0; LANES], [0.0; LANES]);
+        let mut u = [[[0.0; LANES]; 3]; U_ROWS];
         for block in &self.blocks {
-            let u = block.project(e);
-            let mut g = [[[0.0; LANES]; 3]; U_ROWS];
-            for l in 0..block.len {
-                let gp = &self.gauss[block.first + l];
-                let st = gp.state(&lane(&u, l), terms.bending);
-                let eps = Vector3::from(st.strain);
-                let sig = ee * eps; // 2nd Piola–Kirchhoff stress (per volume)
-                let kap = Vector3::from(st.curvature);
-                let mu = ek * kap; // moment per volume
-
-                // Eq. 6 in material-frame Voigt form.
-                if terms.membrane {
-                    energy.membrane += 0.5 * gp.weight * eps.dot(&sig);
-                }
-                if terms.bending {
-                    energy.bending += 0.5 * gp.weight * kap.dot(&mu);
-                }
-                if slot_forces.is_some() {
-                    set_lane(&mut g, l, &Self::density_gradient(gp, &st, (&sig, &mu), terms));
-                }
-                if let Some(acc) = stiffness.as_mut() {
-                    acc.add(&gp.a, &density_hessian(gp, &st, (&sig, &mu), (ee, ek), terms));
-                }
+            block.project(e, &mut u);
+            let st = BlockState::new(block, &u, terms.bending);
+            let sig = section_law(ee, &st.strain); // 2nd Piola–Kirchhoff stress (per volume)
+            let mu = section_law(ek, &st.curvature); // moment per volume
+            let (wm, wb) = (half_dot(&st.strain, &sig), half_dot(&st.curvature, &mu));
+            for l in 0..LANES {
+                membrane[l] += block.weight[l] * wm[l];
+                bending[l] += block.weight[l] * wb[l];
             }
             if let Some(fl) = slot_forces.as_mut() {
-                block.back_project(&g, fl);
+                block.back_project(&st.gradient(block, &sig, &mu, terms), fl);
+            }
+            if let Some(acc) = stiffness.as_mut() {
+                for l in 0..block.len {
+                    let gp = &self.gauss[block.first + l];
+                    let (sig, mu) = (lane3(&sig, l), lane3(&mu, l));
+                    acc.add(&gp.a, &density_hessian(gp, &st.point(l), (&sig, &mu), (ee, ek), terms));
+                }
             }
         }
         if let (Some(fl), Some(f)) = (slot_forces, force) {
@@ -324,37 +322,11 @@ impl ThinPlate {
         if let (Some(acc), Some(kt)) = (stiffness, tangent) {
             acc.write(kt);
         }
-        energy
-    }
-
-    /// `W_g ∂W/∂u`, one Gauss point's share of the internal force `F = ∂U/∂e = Σ_g W_g (A_g ⊗ I₃)ᵀ
-    /// ∂W/∂u` (Eq. 9 with `Q_s = −F`; design note §4.5). Membrane: `∂W/∂f₁ = σ₁₁ f₁ + σ₁₂ f₂`,
-    /// `∂W/∂f₂ = σ₁₂ f₁ + σ₂₂ f₂` taken back through `f₁ = P₁₁ r_x`, `f₂ = P₁₂ r_x + P₂₂ r_y`;
-    /// bending: `r_y × w_μ` on `r_x`, `w_μ × r_x` on `r_y`, `μ_i n̂` on `ρ_i`.
-    #[inline(always)]
-    fn density_gradient(
-        gp: &GaussPoint,
-        st: &PointState,
-        (sig, mu): (&Vector3<f64>, &Vector3<f64>),
-        terms: PlateTerms,
-    ) -> [Vec3; U_ROWS] {
-        let mut g = [Vec3::zeros(); U_ROWS];
-        if terms.membrane {
-            let [p11, p12, p22] = gp.p;
-            let n1 = st.f1 * sig[0] + st.f2 * sig[2];
-            let n2 = st.f1 * sig[2] + st.f2 * sig[1];
-            g[ROW_SX] = n1 * p11 + n2 * p12;
-            g[ROW_SY] = n2 * p22;
+        let sum = |x: [f64; LANES]| x.iter().sum();
+        ElasticEnergy {
+            membrane: if terms.membrane { sum(membrane) } else { 0.0 },
+            bending: if terms.bending { sum(bending) } else { 0.0 },
         }
-        if terms.bending {
-            let w_mu = st.tangential(&st.rho_mu(mu));
-            g[ROW_SX] += st.ry.cross(&w_mu);
-            g[ROW_SY] += w_mu.cross(&st.rx);
-            for i in 0..3 {
-                g[ROW_CHI + i] = st.unit_normal * mu[i];
-            }
-        }
-        g.map(|v| v * gp.weight)
     }
 }
 

@@ -6,7 +6,8 @@
 //! `LANES` consecutive points interleaved, `a[k][i][lane]`, so that both maps are small matrix
 //! products whose innermost loop runs over the lanes: independent sums that the compiler turns into
 //! 2-wide (SSE2) or 4-wide (AVX) vector arithmetic without reordering any sum. The last block of a
-//! rule whose point count is not a multiple of `LANES` is padded with zero lanes.
+//! rule whose point count is not a multiple of `LANES` is padded with copies of its last point at
+//! zero weight (finite, so they add exact zeros).
 
 use super::gauss_point::{GaussPoint, U_ROWS};
 use crate::shape::SLOTS;
@@ -28,8 +29,14 @@ pub(super) type SlotLanes = [[Lanes; 3]; SLOTS];
 /// `A_g` of up to [`LANES`] consecutive Gauss points, interleaved by lane.
 #[derive(Clone, Debug)]
 pub(super) struct GaussBlock {
-    /// `a[k][i][lane] = A_g[i][k]` of the block's point `lane` (zero in padding lanes).
+    /// `a[k][i][lane] = A_g[i][k]` of the block's point `lane`.
     a: [[Lanes; U_ROWS]; SLOTS],
+    /// `P = T⁻¹` entries `P₁₁, P₁₂, P₂₂` per lane (§4.3).
+    pub(super) p: [Lanes; 3],
+    /// `W_g = w_g · a · b · |J_o| · t` per lane (zero in padding lanes).
+    pub(super) weight: Lanes,
+    /// Reference curvature `κ_o` per lane.
+    pub(super) reference_curvature: [Lanes; 3],
     /// Index of the block's first point in the element's Gauss-point list.
     pub(super) first: usize,
     /// Number of real (not padding) lanes.
@@ -41,15 +48,28 @@ impl GaussBlock {
     pub(super) fn blocks(gauss: &[GaussPoint]) -> Vec<GaussBlock> {
         let mut blocks = Vec::with_capacity(gauss.len().div_ceil(LANES));
         for (b, chunk) in gauss.chunks(LANES).enumerate() {
-            let mut a = [[[0.0; LANES]; U_ROWS]; SLOTS];
-            for (lane, gp) in chunk.iter().enumerate() {
+            let mut block = GaussBlock {
+                a: [[[0.0; LANES]; U_ROWS]; SLOTS],
+                p: [[0.0; LANES]; 3],
+                weight: [0.0; LANES],
+                reference_curvature: [[0.0; LANES]; 3],
+                first: b * LANES,
+                len: chunk.len(),
+            };
+            for lane in 0..LANES {
+                let gp = &chunk[lane.min(chunk.len() - 1)];
                 for k in 0..SLOTS {
                     for i in 0..U_ROWS {
-                        a[k][i][lane] = gp.a[i][k];
+                        block.a[k][i][lane] = gp.a[i][k];
                     }
                 }
+                for i in 0..3 {
+                    block.p[i][lane] = gp.p[i];
+                    block.reference_curvature[i][lane] = gp.reference_curvature[i];
+                }
+                block.weight[lane] = if lane < chunk.len() { gp.weight } else { 0.0 };
             }
-            blocks.push(GaussBlock { a, first: b * LANES, len: chunk.len() });
+            blocks.push(block);
         }
         blocks
     }
@@ -57,51 +77,68 @@ impl GaussBlock {
     /// `u = (A_g ⊗ I₃) e` for every lane: `u[i][c] = Σ_k A_g[i][k] e_k[c]`, summed over `k` in
     /// slot order exactly as a dot product of one row would be.
     #[inline(always)]
-    pub(super) fn project(&self, e: &[Vec3]) -> BlockU {
-        let mut u = [[[0.0; LANES]; 3]; U_ROWS];
-        for k in 0..SLOTS {
-            let ek = e[k];
-            for i in 0..U_ROWS {
-                for c in 0..3 {
-                    for lane in 0..LANES {
-                        u[i][c][lane] += self.a[k][i][lane] * ek[c];
-                    }
+    pub(super) fn project(&self, e: &[Vec3], u: &mut BlockU) {
+        for i in 0..U_ROWS {
+            for c in 0..3 {
+                let mut s = [0.0; LANES];
+                for k in 0..SLOTS {
+                    let (a, x) = (&self.a[k][i], e[k][c]);
+                    s = std::array::from_fn(|l| s[l] + a[l] * x);
                 }
+                u[i][c] = s;
             }
         }
-        u
     }
 
     /// `f_k += Σ_i A_g[i][k] g_i` for every lane, with `g = W_g ∂W/∂u` (zero in padding lanes).
+    /// With AVX (chosen at run time) written with 4-wide intrinsics: left to itself the compiler
+    /// vectorises these sums across slots instead of lanes and shuffles more than it computes.
     #[inline(always)]
     pub(super) fn back_project(&self, g: &BlockU, f: &mut SlotLanes) {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx") {
+            // SAFETY: the CPU supports AVX (checked just above).
+            unsafe { self.back_project_avx(g, f) };
+            return;
+        }
+        self.back_project_any(g, f);
+    }
+
+    /// [`Self::back_project`] in 4-wide vectors: the same multiplications and additions, lane by
+    /// lane, in the same order (no FMA).
+    ///
+    /// # Safety
+    /// The CPU must support AVX.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx")]
+    unsafe fn back_project_avx(&self, g: &BlockU, f: &mut SlotLanes) {
+        use std::arch::x86_64::{_mm256_add_pd, _mm256_loadu_pd, _mm256_mul_pd, _mm256_storeu_pd};
         for k in 0..SLOTS {
-            let ak = &self.a[k];
             for c in 0..3 {
-                let mut s = f[k][c];
-                for i in 0..U_ROWS {
-                    for lane in 0..LANES {
-                        s[lane] += ak[i][lane] * g[i][c][lane];
+                // SAFETY: every pointer is to a whole `[f64; 4]`; unaligned loads and stores.
+                unsafe {
+                    let mut s = _mm256_loadu_pd(f[k][c].as_ptr());
+                    for i in 0..U_ROWS {
+                        let a = _mm256_loadu_pd(self.a[k][i].as_ptr());
+                        s = _mm256_add_pd(s, _mm256_mul_pd(a, _mm256_loadu_pd(g[i][c].as_ptr())));
                     }
+                    _mm256_storeu_pd(f[k][c].as_mut_ptr(), s);
                 }
-                f[k][c] = s;
             }
         }
     }
-}
 
-/// `u` of one lane as the five vectors `r_x, r_y, ρ₁, ρ₂, ρ₃`.
-#[inline(always)]
-pub(super) fn lane(u: &BlockU, lane: usize) -> [Vec3; U_ROWS] {
-    std::array::from_fn(|i| Vec3::new(u[i][0][lane], u[i][1][lane], u[i][2][lane]))
-}
-
-/// Stores the five vectors `g` into lane `lane` of `out`.
-#[inline(always)]
-pub(super) fn set_lane(out: &mut BlockU, lane: usize, g: &[Vec3; U_ROWS]) {
-    for i in 0..U_ROWS {
-        for c in 0..3 {
-            out[i][c][lane] = g[i][c];
+    #[inline(always)]
+    fn back_project_any(&self, g: &BlockU, f: &mut SlotLanes) {
+        for k in 0..SLOTS {
+            for c in 0..3 {
+                let mut s = f[k][c];
+                for i in 0..U_ROWS {
+                    let (a, x) = (&self.a[k][i], &g[i][c]);
+                    s = std::array::from_fn(|l| s[l] + a[l] * x[l]);
+                }
+                f[k][c] = s;
+            }
         }
     }
 }

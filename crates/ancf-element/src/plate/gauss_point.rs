@@ -32,17 +32,15 @@ pub(super) struct GaussPoint {
     pub(super) reference_curvature: [f64; 3],
 }
 
-/// Per-Gauss-point current kinematics shared by energy, force and tangent (§4.3).
+/// One Gauss point's current kinematics (§4.3), as the tangent needs them.
 pub(super) struct PointState {
     pub(super) f1: Vec3,
     pub(super) f2: Vec3,
-    pub(super) strain: [f64; 3],
     pub(super) rx: Vec3,
     pub(super) ry: Vec3,
     pub(super) normal_norm: f64,
     pub(super) unit_normal: Vec3,
     pub(super) rho: [Vec3; 3],
-    pub(super) curvature: [f64; 3],
 }
 
 impl PointState {
@@ -125,39 +123,5 @@ impl GaussPoint {
     /// Curvature operator `χ_i` (i = 0, 1, 2 for Voigt K₁₁, K₂₂, 2K₁₂).
     pub(super) fn chi(&self, i: usize) -> &[f64; SLOTS] {
         &self.a[ROW_CHI + i]
-    }
-
-    /// Current kinematics (§4.3) from `u = (r_x, r_y, ρ₁, ρ₂, ρ₃) = (A_g ⊗ I₃) e`: the
-    /// material-frame gradient `F = [f₁ f₂] = [r_x r_y] P`, the Green–Lagrange strain, and with
-    /// `bending` also `n̂`, `ρ_i` and the curvature `κ`.
-    pub(super) fn state(&self, u: &[Vec3; U_ROWS], bending: bool) -> PointState {
-        let [p11, p12, p22] = self.p;
-        let (rx, ry) = (u[ROW_SX], u[ROW_SY]);
-        let f1 = rx * p11;
-        let f2 = rx * p12 + ry * p22;
-        // Green–Lagrange strain in the material frame (Eq. 4, corrected): ε = ½(FᵀF − I), F = [r_x r_y] P.
-        let strain = [0.5 * (f1.dot(&f1) - 1.0), 0.5 * (f2.dot(&f2) - 1.0), f1.dot(&f2)];
-        let mut s = PointState {
-            f1,
-            f2,
-            strain,
-            rx,
-            ry,
-            normal_norm: 1.0,
-            unit_normal: Vec3::z(),
-            rho: [Vec3::zeros(); 3],
-            curvature: [0.0; 3],
-        };
-        if bending {
-            let n = rx.cross(&ry);
-            s.normal_norm = n.norm();
-            s.unit_normal = n / s.normal_norm;
-            for i in 0..3 {
-                s.rho[i] = u[ROW_CHI + i];
-                // κ = change of the second fundamental form in the material frame (Eq. 8, corrected).
-                s.curvature[i] = s.rho[i].dot(&s.unit_normal) - self.reference_curvature[i];
-            }
-        }
-        s
     }
 }

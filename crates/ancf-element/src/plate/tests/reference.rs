@@ -6,8 +6,10 @@
 //! `Σ_g W_g (A_g ⊗ I₃)ᵀ H_g (A_g ⊗ I₃)` of `plate::tangent` must reproduce it to round-off.
 
 use super::*;
+use crate::plate::gauss_point::PointState;
 use crate::plate::hessian::BendingGeometric;
 use crate::Vec3;
+use nalgebra::Vector3;
 use std::array::from_fn;
 
 /// The material-frame derivative rows `d₁ = P₁₁ s_x`, `d₂ = P₁₂ s_x + P₂₂ s_y` (§4.3).
@@ -17,21 +19,20 @@ fn d12(gp: &GaussPoint) -> ([f64; SLOTS], [f64; SLOTS]) {
 }
 
 /// The Gauss-point kinematics (§4.3) as first implemented: seven slot sums `Σ_k c_k e_k`, with
-/// `f₁`, `f₂` summed from `d₁`, `d₂`.
-pub(super) fn reference_state(gp: &GaussPoint, e: &[Vec3], bending: bool) -> PointState {
+/// `f₁`, `f₂` summed from `d₁`, `d₂`; with the strain and curvature.
+pub(super) fn reference_state(gp: &GaussPoint, e: &[Vec3], bending: bool) -> (PointState, Vector3<f64>, Vector3<f64>) {
     let (d1, d2) = d12(gp);
     let (f1, f2) = (dot12(&d1, e), dot12(&d2, e));
     let strain = [0.5 * (f1.dot(&f1) - 1.0), 0.5 * (f2.dot(&f2) - 1.0), f1.dot(&f2)];
+    let mut curvature = Vector3::zeros();
     let mut s = PointState {
         f1,
         f2,
-        strain,
         rx: Vec3::zeros(),
         ry: Vec3::zeros(),
         normal_norm: 1.0,
         unit_normal: Vec3::z(),
         rho: [Vec3::zeros(); 3],
-        curvature: [0.0; 3],
     };
     if bending {
         s.rx = dot12(gp.sx(), e);
@@ -41,10 +42,10 @@ pub(super) fn reference_state(gp: &GaussPoint, e: &[Vec3], bending: bool) -> Poi
         s.unit_normal = n / s.normal_norm;
         for i in 0..3 {
             s.rho[i] = dot12(gp.chi(i), e);
-            s.curvature[i] = s.rho[i].dot(&s.unit_normal) - gp.reference_curvature[i];
+            curvature[i] = s.rho[i].dot(&s.unit_normal) - gp.reference_curvature[i];
         }
     }
-    s
+    (s, Vector3::from(strain), curvature)
 }
 
 /// Energy (Eq. 6) and internal force (Eq. 9, §4.5) as first implemented: per Gauss point, the
@@ -53,8 +54,7 @@ pub(super) fn reference_force(plate: &ThinPlate, e: &[Vec3], terms: PlateTerms, 
     f[..SLOTS].fill(Vec3::zeros());
     let mut energy = ElasticEnergy::default();
     for gp in &plate.gauss {
-        let st = reference_state(gp, e, terms.bending);
-        let (eps, kap) = (Vector3::from(st.strain), Vector3::from(st.curvature));
+        let (st, eps, kap) = reference_state(gp, e, terms.bending);
         let (sig, mu) = (plate.membrane_matrix * eps, plate.bending_matrix * kap);
         if terms.membrane {
             energy.membrane += 0.5 * gp.weight * eps.dot(&sig);
@@ -154,9 +154,8 @@ fn block(
 pub(super) fn reference_tangent(plate: &ThinPlate, e: &[Vec3], terms: PlateTerms, kt: &mut [f64]) {
     kt[..PLATE_DOF * PLATE_DOF].fill(0.0);
     for gp in &plate.gauss {
-        let st = reference_state(gp, e, terms.bending);
-        let sig = plate.membrane_matrix * Vector3::from(st.strain);
-        let mu = plate.bending_matrix * Vector3::from(st.curvature);
+        let (st, eps, kap) = reference_state(gp, e, terms.bending);
+        let (sig, mu) = (plate.membrane_matrix * eps, plate.bending_matrix * kap);
         let v = strain_variations(plate, gp, &st, terms);
         let geo = terms.bending.then(|| BendingGeometric::new(&st, &mu));
         let chi_mu: [f64; SLOTS] = std::array::from_fn(|k| (0..3).map(|i| mu[i] * gp.chi(i)[k]).sum());
