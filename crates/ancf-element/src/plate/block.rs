@@ -151,3 +151,30 @@ pub(super) fn sum_lanes(f: &SlotLanes, out: &mut [Vec3]) {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::plate::{PlateSection, PlateSettings, ThinPlate};
+
+    /// The back-projection chosen at run time (AVX intrinsics where the CPU has them) gives bitwise
+    /// the portable result.
+    #[test]
+    fn run_time_kernel_choice_does_not_change_the_back_projection() {
+        let section = PlateSection::new(7090.0, 0.187, 0.127, 1.384e-9).unwrap();
+        let plate = ThinPlate::new(10.0, 5.0, &ThinPlate::flat_reference(10.0, 5.0), section, PlateSettings::default())
+            .unwrap();
+        let mut x = 0.3_f64;
+        let mut next = || {
+            x = (x * 3.7 + 0.1).fract();
+            x - 0.5
+        };
+        let g: BlockU = std::array::from_fn(|_| std::array::from_fn(|_| std::array::from_fn(|_| next())));
+        let (mut portable, mut chosen) = ([[[0.0; LANES]; 3]; SLOTS], [[[0.0; LANES]; 3]; SLOTS]);
+        for block in &plate.blocks {
+            block.back_project_any(&g, &mut portable);
+            block.back_project(&g, &mut chosen);
+        }
+        assert_eq!(portable, chosen);
+    }
+}

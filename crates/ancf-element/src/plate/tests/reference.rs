@@ -216,7 +216,8 @@ fn tangent_equals_the_block_form_of_section_4_6() {
 /// The blocked force and energy equal the first implementation (seven slot sums per Gauss point,
 /// the force slot by slot; `reference::reference_force`) to round-off: ≤ 1e-13 of the force's
 /// largest entry and of the energy, on every reference, Gauss order and term combination, at
-/// random large deformations with large rotations. Also with the tangent requested.
+/// random large deformations with large rotations. Bitwise the same with the tangent requested and
+/// in the portable build (without AVX).
 #[test]
 fn force_and_energy_equal_the_first_implementation() {
     let mut rng = Rng(23);
@@ -240,6 +241,9 @@ fn force_and_energy_equal_the_first_implementation() {
                     assert!(ef <= 1e-13, "{case}: force {ef:e}");
                     assert!(eu <= 1e-13, "{case}: energy {eu:e}");
                     assert_eq!((f, u), (f_kt, u_kt), "{case}: with the tangent");
+                    let mut f_any = [Vec3::zeros(); SLOTS];
+                    let u_any = plate.evaluate_any(&e, terms, Some(&mut f_any), None);
+                    assert_eq!((f, u), (f_any, u_any), "{case}: the portable build");
                     assert_eq!(plate.energy(&e).total(), plate.evaluate(&e, plate.settings.terms, None, None).total());
                     (worst_f, worst_u) = (worst_f.max(ef), worst_u.max(eu));
                 }
