@@ -8,21 +8,27 @@
 //! cross products of current vectors, so the energy is objective and zero for any reference shape.
 //!
 //! Where things are: `gauss_point` holds the per-Gauss-point reference data (including the 5×12
-//! matrix `A_g` with `u = (r_x, r_y, ρ₁, ρ₂, ρ₃) = (A_g ⊗ I₃) e`) and the current kinematics;
+//! matrix `A_g` with `u = (r_x, r_y, ρ₁, ρ₂, ρ₃) = (A_g ⊗ I₃) e`) and one point's kinematics;
+//! `block` the `A_g` of four points interleaved, for the products `u = (A_g ⊗ I₃) e` and
+//! `F = Σ_g (A_g ⊗ I₃)ᵀ g`; `lanes` the kinematics, section law and `∂W/∂u` of four points at once;
 //! `hessian` the Hessian `H_g` of the Gauss-point energy density in `u`; `tangent` the assembly
 //! `K = Σ_g W_g (A_g ⊗ I₃)ᵀ H_g (A_g ⊗ I₃)`; this file the section law, the element, and the energy
 //! and internal force (Eqs. 6, 9).
 
+mod block;
 mod gauss_point;
 mod hessian;
+mod lanes;
 mod tangent;
 
 use crate::quadrature::GaussOrder;
 use crate::shape::{ShapeValues, SLOTS};
 use crate::{ElasticEnergy, Element, ElementError, SlotKind, Vec3};
-use gauss_point::{dot12, GaussPoint, PointState};
+use block::{sum_lanes, GaussBlock, LANES};
+use gauss_point::{dot12, GaussPoint, U_ROWS};
 use hessian::density_hessian;
-use nalgebra::{Matrix3, Vector3};
+use lanes::{half_dot, lane3, section_law, BlockState};
+use nalgebra::Matrix3;
 use tangent::TangentAccumulator;
 
 /// Number of scalar DOF of one plate (12 slots × 3).
@@ -118,6 +124,8 @@ pub struct ThinPlate {
     settings: PlateSettings,
     reference: [Vec3; SLOTS],
     gauss: Vec<GaussPoint>,
+    /// The `A_g` of `gauss` interleaved by blocks of [`LANES`] points.
+    blocks: Vec<GaussBlock>,
     membrane_matrix: Matrix3<f64>,
     bending_matrix: Matrix3<f64>,
     /// Scalar consistent mass `ρ ∫ s_k s_l dV_o` (Eq. 5).
@@ -177,6 +185,7 @@ impl ThinPlate {
             section,
             settings,
             reference: *reference,
+            blocks: GaussBlock::blocks(&gauss),
             gauss,
             membrane_matrix: section.membrane_matrix(),
             bending_matrix: section.bending_matrix(),
@@ -235,72 +244,88 @@ impl ThinPlate {
     }
 
     /// Energy, and optionally its gradient and Hessian, for the given terms. `force` (12 slots) and
-    /// `tangent` (36×36 row-major) are overwritten when given. Allocates nothing.
+    /// `tangent` (36×36 row-major) are overwritten when given. Allocates nothing. On x86-64 CPUs
+    /// with AVX the same code runs with 4-wide vectors, chosen at run time.
     pub fn evaluate(
         &self,
         e: &[Vec3],
         terms: PlateTerms,
-        mut force: Option<&mut [Vec3]>,
+        force: Option<&mut [Vec3]>,
         tangent: Option<&mut [f64]>,
     ) -> ElasticEnergy {
         debug_assert!(e.len() == SLOTS);
-        if let Some(f) = force.as_deref_mut() {
-            f[..SLOTS].iter_mut().for_each(|v| *v = Vec3::zeros());
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx") {
+            // SAFETY: the CPU supports AVX (checked just above).
+            return unsafe { self.evaluate_avx(e, terms, force, tangent) };
         }
-        let mut stiffness = tangent.is_some().then(TangentAccumulator::new);
-        let (ee, ek) = (&self.membrane_matrix, &self.bending_matrix);
-        let mut energy = ElasticEnergy::default();
-        for gp in &self.gauss {
-            let w = gp.weight;
-            let st = gp.state(e, terms.bending);
-            let eps = Vector3::from(st.strain);
-            let sig = ee * eps; // 2nd Piola–Kirchhoff stress (per volume)
-            let kap = Vector3::from(st.curvature);
-            let mu = ek * kap; // moment per volume
+        self.evaluate_any(e, terms, force, tangent)
+    }
 
-            // Eq. 6 in material-frame Voigt form.
-            if terms.membrane {
-                energy.membrane += 0.5 * w * eps.dot(&sig);
+    /// [`Self::evaluate`] compiled for 4-wide vectors (the same IEEE operations in the same order:
+    /// no FMA, no reassociation).
+    ///
+    /// # Safety
+    /// The CPU must support AVX.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx")]
+    unsafe fn evaluate_avx(
+        &self,
+        e: &[Vec3],
+        terms: PlateTerms,
+        force: Option<&mut [Vec3]>,
+        tangent: Option<&mut [f64]>,
+    ) -> ElasticEnergy {
+        self.evaluate_any(e, terms, force, tangent)
+    }
+
+    /// Energy (Eq. 6), force (Eq. 9) and tangent, block of Gauss points by block: `u` of the block
+    /// in one product, kinematics, section law and `∂W/∂u` lane-wise (`plate::lanes`), the force
+    /// back-projected in one product.
+    #[inline(always)]
+    fn evaluate_any(
+        &self,
+        e: &[Vec3],
+        terms: PlateTerms,
+        force: Option<&mut [Vec3]>,
+        tangent: Option<&mut [f64]>,
+    ) -> ElasticEnergy {
+        let mut stiffness = tangent.is_some().then(TangentAccumulator::new);
+        let mut slot_forces = force.is_some().then_some([[[0.0; LANES]; 3]; SLOTS]);
+        let (ee, ek) = (&self.membrane_matrix, &self.bending_matrix);
+        let (mut membrane, mut bending) = ([0.0; LANES], [0.0; LANES]);
+        let mut u = [[[0.0; LANES]; 3]; U_ROWS];
+        for block in &self.blocks {
+            block.project(e, &mut u);
+            let st = BlockState::new(block, &u, terms.bending);
+            let sig = section_law(ee, &st.strain); // 2nd Piola–Kirchhoff stress (per volume)
+            let mu = section_law(ek, &st.curvature); // moment per volume
+            let (wm, wb) = (half_dot(&st.strain, &sig), half_dot(&st.curvature, &mu));
+            for l in 0..LANES {
+                membrane[l] += block.weight[l] * wm[l];
+                bending[l] += block.weight[l] * wb[l];
             }
-            if terms.bending {
-                energy.bending += 0.5 * w * kap.dot(&mu);
-            }
-            if let Some(f) = force.as_deref_mut() {
-                Self::add_force(gp, &st, (&sig, &mu), terms, f);
+            if let Some(fl) = slot_forces.as_mut() {
+                block.back_project(&st.gradient(block, &sig, &mu, terms), fl);
             }
             if let Some(acc) = stiffness.as_mut() {
-                acc.add(&gp.a, &density_hessian(gp, &st, (&sig, &mu), (ee, ek), terms));
+                for l in 0..block.len {
+                    let gp = &self.gauss[block.first + l];
+                    let (sig, mu) = (lane3(&sig, l), lane3(&mu, l));
+                    acc.add(&gp.a, &density_hessian(gp, &st.point(l), (&sig, &mu), (ee, ek), terms));
+                }
             }
+        }
+        if let (Some(fl), Some(f)) = (slot_forces, force) {
+            sum_lanes(&fl, f);
         }
         if let (Some(acc), Some(kt)) = (stiffness, tangent) {
             acc.write(kt);
         }
-        energy
-    }
-
-    /// Adds one Gauss point's share `W_g (A_g ⊗ I₃)ᵀ ∂W/∂u` of the internal force `F = ∂U/∂e`
-    /// (Eq. 9 with `Q_s = −F`; design note §4.5), the membrane part written through `d₁, d₂`.
-    fn add_force(
-        gp: &GaussPoint,
-        st: &PointState,
-        (sig, mu): (&Vector3<f64>, &Vector3<f64>),
-        terms: PlateTerms,
-        f: &mut [Vec3],
-    ) {
-        let nh = st.unit_normal;
-        let w_mu = st.tangential(&st.rho_mu(mu));
-        let ry_w = st.ry.cross(&w_mu);
-        let w_rx = w_mu.cross(&st.rx);
-        for k in 0..SLOTS {
-            let mut fk = Vec3::zeros();
-            if terms.membrane {
-                fk += (sig[0] * gp.d1[k] + sig[2] * gp.d2[k]) * st.f1 + (sig[2] * gp.d1[k] + sig[1] * gp.d2[k]) * st.f2;
-            }
-            if terms.bending {
-                let chi_mu = mu[0] * gp.chi(0)[k] + mu[1] * gp.chi(1)[k] + mu[2] * gp.chi(2)[k];
-                fk += chi_mu * nh + gp.sx()[k] * ry_w + gp.sy()[k] * w_rx;
-            }
-            f[k] += gp.weight * fk;
+        let sum = |x: [f64; LANES]| x.iter().sum();
+        ElasticEnergy {
+            membrane: if terms.membrane { sum(membrane) } else { 0.0 },
+            bending: if terms.bending { sum(bending) } else { 0.0 },
         }
     }
 }

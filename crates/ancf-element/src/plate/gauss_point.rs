@@ -28,24 +28,19 @@ pub(super) struct GaussPoint {
     /// `A_g`: rows `s_x`, `s_y`, then the material-frame curvature operators `χ_i` (Voigt rows
     /// K₁₁, K₂₂, 2K₁₂ of `Pᵀ b P`, corrected Eq. 8).
     pub(super) a: [[f64; SLOTS]; U_ROWS],
-    /// Material-frame first derivatives `d₁ = P₁₁ s_x`, `d₂ = P₁₂ s_x + P₂₂ s_y`.
-    pub(super) d1: [f64; SLOTS],
-    pub(super) d2: [f64; SLOTS],
     /// Reference curvature `κ_o` (zero for flat facets).
     pub(super) reference_curvature: [f64; 3],
 }
 
-/// Per-Gauss-point current kinematics shared by energy, force and tangent (§4.3).
+/// One Gauss point's current kinematics (§4.3), as the tangent needs them.
 pub(super) struct PointState {
     pub(super) f1: Vec3,
     pub(super) f2: Vec3,
-    pub(super) strain: [f64; 3],
     pub(super) rx: Vec3,
     pub(super) ry: Vec3,
     pub(super) normal_norm: f64,
     pub(super) unit_normal: Vec3,
     pub(super) rho: [Vec3; 3],
-    pub(super) curvature: [f64; 3],
 }
 
 impl PointState {
@@ -101,13 +96,9 @@ impl GaussPoint {
             weight: w * a * b * j0 * t,
             p: [p11, p12, p22],
             a: [sv.sx, sv.sy, [0.0; SLOTS], [0.0; SLOTS], [0.0; SLOTS]],
-            d1: [0.0; SLOTS],
-            d2: [0.0; SLOTS],
             reference_curvature: [0.0; 3],
         };
         for k in 0..SLOTS {
-            gp.d1[k] = p11 * sv.sx[k];
-            gp.d2[k] = p12 * sv.sx[k] + p22 * sv.sy[k];
             // κ_loc = Pᵀ b P in Voigt form (corrected Eq. 8).
             gp.a[ROW_CHI][k] = p11 * p11 * sv.sxx[k];
             gp.a[ROW_CHI + 1][k] = p12 * p12 * sv.sxx[k] + 2.0 * p12 * p22 * sv.sxy[k] + p22 * p22 * sv.syy[k];
@@ -120,48 +111,17 @@ impl GaussPoint {
     }
 
     /// `∂s_k/∂x`.
+    #[cfg(test)]
     pub(super) fn sx(&self) -> &[f64; SLOTS] {
         &self.a[ROW_SX]
     }
     /// `∂s_k/∂y`.
+    #[cfg(test)]
     pub(super) fn sy(&self) -> &[f64; SLOTS] {
         &self.a[ROW_SY]
     }
     /// Curvature operator `χ_i` (i = 0, 1, 2 for Voigt K₁₁, K₂₂, 2K₁₂).
     pub(super) fn chi(&self, i: usize) -> &[f64; SLOTS] {
         &self.a[ROW_CHI + i]
-    }
-
-    /// Current kinematics (§4.3): material-frame gradient `F = [f₁ f₂]`, Green–Lagrange strain,
-    /// and with `bending` also `r_x`, `r_y`, `n̂`, `ρ_i` and the curvature `κ`.
-    pub(super) fn state(&self, e: &[Vec3], bending: bool) -> PointState {
-        let f1 = dot12(&self.d1, e);
-        let f2 = dot12(&self.d2, e);
-        // Green–Lagrange strain in the material frame (Eq. 4, corrected): ε = ½(FᵀF − I), F = [r_x r_y] P.
-        let strain = [0.5 * (f1.dot(&f1) - 1.0), 0.5 * (f2.dot(&f2) - 1.0), f1.dot(&f2)];
-        let mut s = PointState {
-            f1,
-            f2,
-            strain,
-            rx: Vec3::zeros(),
-            ry: Vec3::zeros(),
-            normal_norm: 1.0,
-            unit_normal: Vec3::z(),
-            rho: [Vec3::zeros(); 3],
-            curvature: [0.0; 3],
-        };
-        if bending {
-            s.rx = dot12(self.sx(), e);
-            s.ry = dot12(self.sy(), e);
-            let n = s.rx.cross(&s.ry);
-            s.normal_norm = n.norm();
-            s.unit_normal = n / s.normal_norm;
-            for i in 0..3 {
-                s.rho[i] = dot12(self.chi(i), e);
-                // κ = change of the second fundamental form in the material frame (Eq. 8, corrected).
-                s.curvature[i] = s.rho[i].dot(&s.unit_normal) - self.reference_curvature[i];
-            }
-        }
-        s
     }
 }
