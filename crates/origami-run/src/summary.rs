@@ -79,8 +79,10 @@ pub struct RunSummary {
     /// Numeric factorizations.
     pub factorizations: usize,
     /// Factorizations redone as LU (the iteration matrix was not positive definite).
+    #[serde(default)]
     pub lu_fallbacks: usize,
     /// Step attempts on which modified Newton stalled and full Newton took over.
+    #[serde(default)]
     pub full_newton_fallbacks: usize,
     /// Where the wall time went.
     pub wall_time_s: WallTimes,
@@ -131,9 +133,11 @@ pub struct WallTimes {
     pub solve: Option<f64>,
     /// The integration's share of output (copying states, waiting for the writer).
     pub output: f64,
-    /// The writer thread's busy time.
+    /// The writer thread's busy time (0 in summaries written before the writer thread existed).
+    #[serde(default)]
     pub output_thread: f64,
-    /// The files' part of it.
+    /// The files' part of it (0 in summaries written before it was recorded).
+    #[serde(default)]
     pub output_files: f64,
     /// The whole run.
     pub total: f64,
