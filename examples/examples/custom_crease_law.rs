@@ -128,6 +128,7 @@ pub fn run(
         fold: None,
         bodies: vec![],
         body_probes: vec![],
+        self_contact: vec![],
     };
     run_into(built, "custom_crease_law example", out)
 }

@@ -59,6 +59,7 @@ pub fn scene(elements: usize, time_step: f64, duration: f64) -> Scene {
         gravity: [0.0, 0.0, -9.81],
         gravity_given: true,
         ground: None,
+        self_contact: None,
         effects: Effects {
             gravity: true,
             masses: true,

@@ -13,6 +13,9 @@
 //! * `stress` — the numerical-stability stress scenes of `validation/stress/`; every criterion is
 //!   evaluated from the runs and `docs/robustness.md` is written (exit 1 if one fails); it ends
 //!   with the full fuzz run.
+//! * `contact-cost` — the closed-flat fold with contact off and on (self, ground, both) through
+//!   the release CLI in one run: the per-step and per-evaluation cost table of
+//!   `docs/performance.md` ("Contact cost"), on stdout.
 //! * `fuzz [--inputs N] [--seed S] [--threads T] [--replay FILE]` — 10⁶ generated and mutated
 //!   scene texts and FOLD files through the readers, the model build and the mesher under
 //!   `catch_unwind`; findings in `target/fuzz-findings/`, the fuzz section of `docs/robustness.md`.
@@ -25,6 +28,7 @@
 //!   `--quick`: 4×4 only; `--steps`: also accuracy against cost at fixed steps.
 use std::process::{Command, ExitCode};
 
+mod contact_cost;
 mod data;
 mod fold_validation;
 mod fuzz;
@@ -45,7 +49,7 @@ mod workprec;
 const USAGE: &str =
     "usage: cargo xtask ci | validate [--quick] [--update-references] [--only fold|payload-body] | work-precision [--quick] [--sizes] | stress [--payload-body] | fuzz \
      [--inputs N] [--seed S] [--threads T] [--replay FILE] | speed [--baseline REV [--baseline-bin PATH]] [--quick] \
-     | peers [--quick] [--steps]";
+     | peers [--quick] [--steps] | contact-cost";
 
 fn run(args: &[&str]) -> bool {
     eprintln!("$ cargo {}", args.join(" "));
@@ -99,6 +103,7 @@ fn main() -> ExitCode {
         })),
         Some("stress") if known(&["--payload-body"]) => finish(stress::main(flags.contains(&"--payload-body"))),
         Some("fuzz") => finish(fuzz::main(&flags)),
+        Some("contact-cost") if flags.is_empty() => finish(contact_cost::main()),
         Some("peers") if known(&["--quick", "--steps"]) => {
             finish(peers::main(peers::Options { quick: flags.contains(&"--quick"), steps: flags.contains(&"--steps") }))
         }

@@ -3,7 +3,7 @@
 //! written from the results (fast variants of the same cases: `crates/origami-cli/tests/stress.rs`).
 //! This file holds the runner (`Ctx`, `Out`) and the row helpers; the cases are in
 //! `stress/fold_cases.rs` (the crease angle: through flat, nearly closed, snap-through, divergence)
-//! and `stress/step_cases.rs` (thin sheets, large steps, long runs), `stress/contact_cases.rs` (the drop onto the ground),
+//! and `stress/step_cases.rs` (thin sheets, large steps, long runs), `stress/contact_cases.rs` (the drop onto the ground, the fold closed flat against itself),
 //! the document in `stress/doc.rs`.
 
 mod body_cases;
@@ -15,7 +15,7 @@ mod step_cases;
 use crate::data::Table;
 use crate::runner;
 use body_cases::bistable_snap_payload_body;
-use contact_cases::ground_drop;
+use contact_cases::{closed_flat, ground_drop};
 use fold_cases::{bistable_snap, divergence, nearly_closed, snap, through_flat};
 use origami_run::{Rejection, RunStatus, RunSummary};
 use std::path::PathBuf;
@@ -241,6 +241,7 @@ pub fn main(payload_body_only: bool) -> Result<bool, String> {
     bistable_snap_payload_body(&mut ctx, &mut rows)?;
     divergence(&mut ctx, &mut rows)?;
     ground_drop(&mut ctx, &mut rows)?;
+    closed_flat(&mut ctx, &mut rows)?;
     eprintln!("fuzz (case 8):");
     let fuzz = crate::fuzz::run(&crate::fuzz::Options::full())?;
     row(

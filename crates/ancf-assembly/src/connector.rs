@@ -105,6 +105,12 @@ pub trait Connector: Send + Sync {
     /// memory updates it here — a crease its turn count. Default: nothing.
     fn accept(&self, _e: &[Vec3]) {}
 
+    /// The smallest contact gap this connector measures at `e` (m; negative: penetration), if it
+    /// is a contact connector with surfaces near each other. Default: `None`.
+    fn contact_gap(&self, _e: &[Vec3]) -> Option<f64> {
+        None
+    }
+
     /// The conservative part of the force: writes `Q_c = −∂V/∂e` into `force` and returns the
     /// potential `V(e)` (dampers, actuators and time-dependent loads left out; a connector with
     /// none of its own returns `Some(0.0)` and zero force). Energy-conserving integration needs it

@@ -10,10 +10,11 @@
 //! * [`ground`]: [`GroundContact`], one [`ancf_assembly::Connector`] per point set against a
 //!   rigid plane, with exact tangents `K = −∂Q/∂e`, `C = −∂Q/∂ė` and the penalty potential for
 //!   energy-conserving integration;
-//! * [`self_contact`]: [`SelfContact`], point–surface contact between two plates that share no
-//!   node (closest-point projection, exact tangent through the implicit projection);
+//! * [`self_contact`]: [`SelfContact`], point–surface contact between two plates (closest-point
+//!   projection, signed gap with side memory, crease neighbourhood excluded, exact tangent
+//!   through the implicit projection);
 //! * [`sheet`]: the sheet's plates as contact surfaces ([`PlateSurface`]), [`add_ground_contact`]
-//!   and [`add_self_contact`].
+//!   and [`add_self_contact`] (all pairs, at most [`MAX_SELF_CONTACT_PLATES`] plates).
 //!
 //! Everything here is a connector on the fixed pattern of [`ancf_assembly::System`]: a model
 //! without contact connectors assembles exactly what it did before.
@@ -32,7 +33,10 @@ pub use ground::{GroundContact, Plane};
 pub use law::{Friction, NormalLaw, Penalty};
 pub use points::PointSet;
 pub use self_contact::SelfContact;
-pub use sheet::{add_ground_contact, add_self_contact, AddError, GroundSpec, PlateSurface};
+pub use sheet::{
+    add_ground_contact, add_self_contact, default_exclusion_radius, AddError, GroundSpec, PlateSurface,
+    SelfContactSpec, MAX_SELF_CONTACT_PLATES,
+};
 
 /// Errors of contact parameters and point sets.
 #[derive(Debug, thiserror::Error, Clone, PartialEq)]

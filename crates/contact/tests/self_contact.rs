@@ -5,7 +5,7 @@ mod common;
 use ancf_assembly::{mesh_sheet, FlatFacet, Model, RigidPlacement, SupportKind, System};
 use ancf_element::{GaussOrder, PlateSettings, Vec3};
 use common::*;
-use contact::{add_self_contact, NormalLaw, PlateSurface};
+use contact::{add_self_contact, NormalLaw, PlateSurface, SelfContactSpec};
 
 /// Two 10 mm plates of one element each, unconnected, the upper one a thickness above the lower one
 /// (just touching). The lower one is clamped; gravity presses the upper one onto it.
@@ -38,7 +38,8 @@ fn stacked_plates_pressed_together_rest_a_thickness_apart() {
     model.set_gravity(Vec3::new(0.0, 0.0, -G)).unwrap();
     let k = 1000.0 * DENSITY * G;
     let law = NormalLaw::new(k, 0.0, 0.01 * THICKNESS).unwrap();
-    let pairs = add_self_contact(&mut model, &plates, law, GaussOrder::G4, THICKNESS).unwrap();
+    let spec = SelfContactSpec { law, order: GaussOrder::G4, thickness: THICKNESS, exclusion_radius: None };
+    let pairs = add_self_contact(&mut model, &plates, &spec).unwrap();
     assert_eq!(pairs.len(), 1);
     let system = System::new(model).unwrap();
     let q0 = system.reference_free();

@@ -45,7 +45,7 @@ pub use energy::{BalanceMonitor, EnergyBalance, PowerIntegrals, ENERGY_GROWTH_WA
 pub use error::{InvalidScene, Result, RunError};
 pub use pipeline::{integrator_for, run, Observer, RunOptions, StepEvent};
 pub use recorder::Recorder;
-pub use recording::{Recorded, Recording, ENERGY_HEADER};
+pub use recording::{Recorded, Recording, ENERGY_HEADER, SELF_CONTACT_GAP_COLUMN};
 pub use rejections::{Counting, NewtonRejection, Rejection, RejectionLog, REJECTION_LOG_LIMIT};
 pub use summary::{
     CholeskySummary, Coefficients, Files, IntegratorSummary, OrderingSummary, RunStatus, RunSummary, Scheme, Stepping,

@@ -51,6 +51,7 @@ struct Frames {
 
 /// The recording itself.
 pub struct Recording<'a> {
+    scene: &'a BuiltScene,
     system: &'a System,
     probes: &'a [ResolvedProbe],
     body_probes: &'a [ResolvedBodyProbe],
@@ -69,9 +70,12 @@ pub struct Recording<'a> {
     last_flush: Instant,
 }
 
+/// Column of the smallest self-contact gap (m), last in probes.csv when self-contact is on.
+pub const SELF_CONTACT_GAP_COLUMN: &str = "self_contact.min_gap";
+
 /// The probes.csv header: `time`, then `name.x/.y/.z` per position probe and `name.fold_angle`,
-/// then `name.x/.y/.z` per body-point probe.
-fn probe_header(probes: &[ResolvedProbe], body_probes: &[ResolvedBodyProbe]) -> Vec<String> {
+/// then `name.x/.y/.z` per body-point probe, then `self_contact.min_gap` with self-contact on.
+fn probe_header(probes: &[ResolvedProbe], body_probes: &[ResolvedBodyProbe], self_contact: bool) -> Vec<String> {
     let mut header = vec!["time".to_string()];
     for p in probes {
         match p.kind {
@@ -81,6 +85,9 @@ fn probe_header(probes: &[ResolvedProbe], body_probes: &[ResolvedBodyProbe]) -> 
     }
     for p in body_probes {
         header.extend(["x", "y", "z"].map(|c| format!("{}.{c}", p.name)));
+    }
+    if self_contact {
+        header.push(SELF_CONTACT_GAP_COLUMN.to_string());
     }
     header
 }
@@ -224,9 +231,13 @@ impl<'a> Recording<'a> {
     /// Create probes.csv and energy.csv in `dir` (and `frames/` when frames are on).
     pub fn new(built: &'a BuiltScene, dir: &Path, static_run: bool) -> Result<Self> {
         let system = &built.system;
-        let probes_csv = Csv::create(&dir.join("probes.csv"), &probe_header(&built.probes, &built.body_probes))?;
+        let probes_csv = Csv::create(
+            &dir.join("probes.csv"),
+            &probe_header(&built.probes, &built.body_probes, !built.self_contact.is_empty()),
+        )?;
         let energy_csv = Csv::create(&dir.join("energy.csv"), &ENERGY_HEADER.map(String::from))?;
         Ok(Recording {
+            scene: built,
             system,
             probes: &built.probes,
             body_probes: &built.body_probes,
@@ -319,6 +330,10 @@ impl<'a> Recording<'a> {
         for p in self.body_probes {
             let x = self.bodies[p.body].placed.point(full, p.initial);
             self.row.extend([x.x, x.y, x.z]);
+        }
+        if !self.scene.self_contact.is_empty() {
+            // No pair near each other: NaN (the gap is then above the pairs' box margin).
+            self.row.push(self.scene.self_contact_gap(full).unwrap_or(f64::NAN));
         }
     }
 

@@ -8,7 +8,8 @@
 //! * [`body`]: [`RigidBody`], slots `(p, u₁, u₂, u₃)` (a body point and three axes, 12 DOF),
 //!   the constant mass matrix, the rigidity penalty on the six conditions `uᵢ·uⱼ = δᵢⱼ` with its
 //!   analytic force and tangent, pose, rigidity error, kinetic energy and angular momentum;
-//! * [`surface`]: triangulated shape surfaces (frames; sample points for contact);
+//! * [`surface`]: triangulated shape surfaces (frames);
+//! * [`samples`]: surface sample points with areas (ground contact of body shapes);
 //! * [`weld`]: [`Weld`], the penalty connector tying the axes to a node's material frame;
 //! * [`attach`]: [`add_body`] places a body in a [`ancf_assembly::Model`] — free, on a ball
 //!   joint to ground, on a ball joint at a node (exact: the point is the node's unknown) or
@@ -26,6 +27,7 @@
 pub mod attach;
 pub mod body;
 pub mod inertia;
+pub mod samples;
 pub mod surface;
 pub mod weld;
 

@@ -1,5 +1,5 @@
 //! Triangulated surfaces of the shapes (centred on the centre of mass, initial axes), for frames
-//! and as sample points for contact with a body's surface.
+//! (contact samples the surface in `samples.rs`).
 
 use crate::inertia::{MassProperties, Shape};
 use ancf_element::Vec3;
@@ -15,7 +15,7 @@ pub struct Surface {
 }
 
 /// Two unit vectors completing `axis` to a right-handed orthonormal frame.
-fn transverse(axis: &Vec3) -> (Vec3, Vec3) {
+pub(crate) fn transverse(axis: &Vec3) -> (Vec3, Vec3) {
     let helper = if axis.x.abs() < 0.9 { Vec3::x() } else { Vec3::y() };
     let a = axis.cross(&helper).normalize();
     (a, axis.cross(&a))

@@ -93,9 +93,29 @@ pub struct BuiltScene {
     pub bodies: Vec<BuiltBody>,
     /// Probes following body points.
     pub body_probes: Vec<ResolvedBodyProbe>,
+    /// The self-contact connectors (effect `self_contact`; empty when off), indices into
+    /// [`Model::connectors`]: their [`ancf_assembly::Connector::contact_gap`] is the smallest gap
+    /// between the sheet's surfaces (probes.csv `self_contact.min_gap`).
+    pub self_contact: Vec<usize>,
 }
 
 impl BuiltScene {
+    /// The smallest signed gap between the sheet's surfaces at the full state `full` (m; over
+    /// the self-contact pairs near each other; `None` when none is, or self-contact is off).
+    pub fn self_contact_gap(&self, full: &[ancf_element::Vec3]) -> Option<f64> {
+        let connectors = self.system.model().connectors();
+        let mut e = Vec::new();
+        self.self_contact
+            .iter()
+            .filter_map(|&i| {
+                let con = &connectors[i];
+                e.clear();
+                e.extend(con.slots().iter().map(|s| s.value(full)));
+                con.contact_gap(&e)
+            })
+            .reduce(f64::min)
+    }
+
     /// A few lines for the run summary: size, effects on, notes.
     pub fn summary(&self) -> String {
         let mut s = String::new();
@@ -210,7 +230,8 @@ fn finish(scene: &Scene, options: BuildOptions, pm: PatternMesh) -> Result<Built
         .collect::<Result<_>>()?;
     let node_sets = pm.sets.clone();
     // The plates as contact surfaces, only if a contact effect is on (the model consumes the mesh).
-    let surfaces = scene.effects.ground_contact.then(|| ::contact::PlateSurface::of_sheet(&pm.mesh));
+    let contact = scene.effects.ground_contact || scene.effects.self_contact;
+    let surfaces = contact.then(|| ::contact::PlateSurface::of_sheet(&pm.mesh));
 
     let mut a = Assembly {
         scene,
@@ -233,7 +254,9 @@ fn finish(scene: &Scene, options: BuildOptions, pm: PatternMesh) -> Result<Built
     a.connectors(&connectors)?;
     a.loads(&loads)?;
     a.ground_contact(surfaces.as_deref())?;
+    let self_contact = a.self_contact(surfaces.as_deref())?;
     let bodies = a.bodies(&body_nodes)?;
+    a.body_ground_contact(&bodies)?;
     let body_probes = bodies::resolve_probes(&scene.body_probes, &bodies)?;
     let probes = probes::resolve(&a.model, &scene.probes, probe_nodes, &crease_connectors)?;
 
@@ -256,6 +279,7 @@ fn finish(scene: &Scene, options: BuildOptions, pm: PatternMesh) -> Result<Built
         fold,
         bodies,
         body_probes,
+        self_contact,
     })
 }
 

@@ -5,10 +5,8 @@
 mod common;
 
 use ancf_assembly::Assembled;
-use common::{expect_error_in, line_of, PET_SHEET};
+use common::{energy_never_grows, expect_error_in, integrate_decaying, line_of, PET_SHEET};
 use origami_scene::{build, parse};
-use solver::integrator::{simulate, DriverOptions, Integrator, Newmark, NewtonOptions};
-use std::ops::ControlFlow;
 use std::path::Path;
 
 /// A 20 mm PET plate of 2×2 elements at z = 0 and the ground 0.2 mm below its lower face.
@@ -64,17 +62,7 @@ fn a_dropped_plate_rests_on_the_ground() {
     let built = build(&parse(&scene(GROUND, true)).unwrap()).unwrap();
     let settings = built.settings.integrator;
     let mut sys = Assembled::new(built.system);
-    let q0 = sys.system.reference_free();
-    let v0 = vec![0.0; q0.len()];
-    let mut int = Newmark::energy_decaying(&sys, 0.1, NewtonOptions::default()).unwrap();
-    int.initialize(&mut sys, 0.0, &q0, &v0).unwrap();
-    let mut states = vec![(0.0, q0.clone(), v0.clone())];
-    let record = |r: &solver::integrator::StepReport<'_>| {
-        states.push((r.t, r.q.to_vec(), r.v.to_vec()));
-        ControlFlow::Continue(())
-    };
-    let opts = DriverOptions::new(settings.duration, settings.time_step);
-    let stats = simulate(&mut int, &mut sys, &opts, record, |_| {}).unwrap();
+    let (states, stats) = integrate_decaying(&mut sys, settings.time_step, settings.duration);
     // First touch may halve one step (the predictor is out of contact, the corrector deep in it).
     assert!(stats.rejected_steps <= 2, "{} steps rejected", stats.rejected_steps);
     let system = &sys.system;
@@ -86,16 +74,7 @@ fn a_dropped_plate_rests_on_the_ground() {
     let expected = (2.0 * 0.01 * t * 1384.0 * t * 9.81 / (1000.0 * 1384.0 * 9.81)).sqrt();
     assert!(penetration < 0.01 * t, "penetration {penetration:e}");
     approx::assert_relative_eq!(penetration, expected, max_relative = 1e-3);
-    let mut ws = system.workspace();
-    let energy: Vec<f64> = states
-        .iter()
-        .map(|(t, q, v)| {
-            let e = system.energy(&mut ws, q, v, *t).unwrap();
-            e.kinetic + e.membrane + e.bending + e.connector_potential + e.gravity_potential
-        })
-        .collect();
-    let scale = energy.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
-    assert!(energy.windows(2).all(|w| w[1] <= w[0] + 1e-9 * scale), "the energy grew");
+    assert!(energy_never_grows(system, &states), "the energy grew");
 }
 
 #[test]

@@ -1,4 +1,5 @@
-//! Stress cases with contact: a drop onto the ground (case 10).
+//! Stress cases with contact: a drop onto the ground (case 10) and a fold closed flat against
+//! itself (case 11).
 
 use super::{not_completed, row, scene, Ctx, Row};
 
@@ -62,6 +63,46 @@ pub(super) fn ground_drop(ctx: &mut Ctx, rows: &mut Vec<Row>) -> Result<(), Stri
              penetration {:.2} t (corners lie outside the outermost Gauss points)",
             final_pen / THICKNESS,
             worst / THICKNESS
+        ),
+        0.0,
+    );
+    Ok(())
+}
+
+/// Case 11: `closed-flat.toml`, a fold driven past flat with self-contact.
+pub(super) fn closed_flat(ctx: &mut Ctx, rows: &mut Vec<Row>) -> Result<(), String> {
+    let case = "11 fold closed flat (self-contact)";
+    let o = ctx.run("closed-flat", &scene("closed-flat.toml")?)?;
+    if !o.completed() {
+        not_completed(rows, case, &o);
+        return Ok(());
+    }
+    let rejected = o.summary.as_ref().map_or(usize::MAX, |s| s.rejected_steps);
+    let growth = o.max_growth();
+    row(
+        rows,
+        case,
+        "completes with no rejected step at the scene's 0.25 ms step; the energy minus the actuator's work never \
+         grows (energy-decaying form, ≤ 1e-6 × scale)",
+        rejected == 0 && growth <= 1e-6,
+        format!("{}; growth {growth:.1e} × scale", o.status()),
+        o.wall,
+    );
+    let gap = o.col("probes.csv", origami_run::SELF_CONTACT_GAP_COLUMN)?;
+    let angle = o.col("probes.csv", "crease.fold_angle")?;
+    let min = gap.iter().copied().filter(|g| g.is_finite()).fold(f64::INFINITY, f64::min);
+    let last_gap = gap.last().copied().unwrap_or(f64::NAN);
+    let last_angle = angle.last().copied().unwrap_or(f64::NAN).to_degrees();
+    row(
+        rows,
+        case,
+        "every pair of sample points that takes part stays ≥ 0.9 t apart, and the facets end in contact (< 1.2 t)",
+        min + THICKNESS >= 0.9 * THICKNESS && last_gap + THICKNESS < 1.2 * THICKNESS,
+        format!(
+            "min gap / t = {:.3}; at the end {:.3} t with the crease at {last_angle:.2}° (the crease nodes bend past \
+             flat inside the exclusion radius)",
+            min / THICKNESS + 1.0,
+            last_gap / THICKNESS + 1.0
         ),
         0.0,
     );

@@ -23,6 +23,7 @@ pub(crate) struct RawEffects {
     pub bending: V,
     pub ground_contact: V,
     pub rigid_bodies: V,
+    pub self_contact: V,
 }
 
 /// Read `[effects]` (absent: [`Effects::default`]): the effects and, for each in
@@ -47,6 +48,7 @@ pub(crate) fn read(cx: &Cx, raw: Option<&Spanned<RawEffects>>) -> Result<(Effect
         ("bending", &r.bending, d.bending, &mut effects.bending),
         ("ground_contact", &r.ground_contact, d.ground_contact, &mut effects.ground_contact),
         ("rigid_bodies", &r.rigid_bodies, d.rigid_bodies, &mut effects.rigid_bodies),
+        ("self_contact", &r.self_contact, d.self_contact, &mut effects.self_contact),
     ];
     for (i, (name, v, default, slot)) in fields.into_iter().enumerate() {
         *slot = cx.boolean(&format!("effects.{name}"), v, default)?;

@@ -29,7 +29,7 @@ pub use fold_pattern::{FoldPattern, FoldReference};
 pub use fold_to::FoldTo;
 pub use integrator::{DEFAULT_ACCURACY, DEFAULT_TOLERANCE, MEAN_VALUE_TOLERANCE};
 pub use types::*;
-pub use world::GroundContactSpec;
+pub use world::{GroundContactSpec, SelfContactLawSpec};
 
 use crate::error::{Result, SceneError};
 use cursor::{toml_error, Cx, V};
@@ -98,6 +98,7 @@ pub fn parse_in(src: &str, base: &Path) -> Result<Scene> {
     let bodies = bodies::read(&cx, &raw.bodies)?;
     let (gravity, gravity_given) = world::read(&cx, raw.world.as_ref())?;
     let ground = world::ground(&cx, raw.world.as_ref())?;
+    let self_contact = world::self_contact(&cx, raw.world.as_ref())?;
     let (effects, effect_lines) = effects::read(&cx, raw.effects.as_ref())?;
     effects::check_ground(&effects, &effect_lines, ground.as_ref())?;
     let creases_line = raw.creases.as_ref().map(|c| cx.line(c));
@@ -118,6 +119,7 @@ pub fn parse_in(src: &str, base: &Path) -> Result<Scene> {
         gravity,
         gravity_given,
         ground,
+        self_contact,
         effects,
         integrator,
         probes,

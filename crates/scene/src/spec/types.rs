@@ -35,6 +35,8 @@ pub struct Effects {
     pub ground_contact: bool,
     /// The `[[bodies]]` (rigid bodies and their joints).
     pub rigid_bodies: bool,
+    /// Contact of the sheet with itself (`[world] self_contact` for its law).
+    pub self_contact: bool,
 }
 
 impl Default for Effects {
@@ -52,12 +54,13 @@ impl Default for Effects {
             bending: true,
             ground_contact: false,
             rigid_bodies: false,
+            self_contact: false,
         }
     }
 }
 
 /// Number of effects in [`Effects::list`].
-pub const EFFECT_COUNT: usize = 11;
+pub const EFFECT_COUNT: usize = 12;
 
 impl Effects {
     /// Every effect by its `[effects]` name, with its state.
@@ -74,6 +77,7 @@ impl Effects {
             ("bending", self.bending),
             ("ground_contact", self.ground_contact),
             ("rigid_bodies", self.rigid_bodies),
+            ("self_contact", self.self_contact),
         ]
     }
 }
@@ -390,6 +394,8 @@ pub struct Scene {
     pub gravity_given: bool,
     /// The ground plane (`[world] ground`), if written.
     pub ground: Option<super::GroundContactSpec>,
+    /// The self-contact law (`[world] self_contact`), if written.
+    pub self_contact: Option<super::SelfContactLawSpec>,
     /// Effects.
     pub effects: Effects,
     /// Integrator.

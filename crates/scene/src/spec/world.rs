@@ -1,5 +1,6 @@
-//! `[world]`: the gravitational acceleration and the ground plane (`ground = { point, normal, … }`,
-//! assembled only under the effect `ground_contact`).
+//! `[world]`: the gravitational acceleration, the ground plane (`ground = { point, normal, … }`,
+//! assembled only under the effect `ground_contact`) and the self-contact law (`self_contact =
+//! { stiffness, … }`, optional, used only under the effect `self_contact`).
 
 use super::cursor::{Cx, V};
 use crate::error::Result;
@@ -13,6 +14,31 @@ use toml::Spanned;
 pub(crate) struct RawWorld {
     pub gravity: V,
     pub ground: Option<Spanned<RawGround>>,
+    pub self_contact: Option<Spanned<RawSelfContact>>,
+}
+
+/// `[world] self_contact` as written.
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawSelfContact {
+    stiffness: V,
+    smoothing: V,
+    exclusion_radius: V,
+}
+
+/// The self-contact law (SI); `None` values take the defaults of `docs/scene-format.md`, resolved
+/// from the sheet when the scene is built.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SelfContactLawSpec {
+    /// Penalty stiffness per area (N/m³); default `E/(10⁴ t)`.
+    pub stiffness: Option<f64>,
+    /// Smoothing depth of the penalty (m); default 5 % of the thickness.
+    pub smoothing: Option<f64>,
+    /// Exclusion radius around shared crease nodes (m); default
+    /// [`::contact::default_exclusion_radius`] per pair.
+    pub exclusion_radius: Option<f64>,
+    /// Line of `self_contact` in the scene.
+    pub line: usize,
 }
 
 /// `[world] ground` as written.
@@ -101,6 +127,23 @@ pub(crate) fn ground(cx: &Cx, raw: Option<&Spanned<RawWorld>>) -> Result<Option<
         smoothing,
         friction,
         slip_velocity,
+        line,
+    }))
+}
+
+/// Read `[world] self_contact`, if written.
+pub(crate) fn self_contact(cx: &Cx, raw: Option<&Spanned<RawWorld>>) -> Result<Option<SelfContactLawSpec>> {
+    let Some(sc) = raw.and_then(|w| w.get_ref().self_contact.as_ref()) else {
+        return Ok(None);
+    };
+    let (line, r) = (cx.line(sc), sc.get_ref());
+    let positive = |name: &str, v: &V, dim: Dimension| {
+        v.as_ref().map(|v| cx.positive(&format!("world.self_contact.{name}"), v, dim)).transpose()
+    };
+    Ok(Some(SelfContactLawSpec {
+        stiffness: positive("stiffness", &r.stiffness, Dimension::new(-2, 1, -2, 0))?,
+        smoothing: positive("smoothing", &r.smoothing, Dimension::LENGTH)?,
+        exclusion_radius: positive("exclusion_radius", &r.exclusion_radius, Dimension::LENGTH)?,
         line,
     }))
 }

@@ -3,7 +3,9 @@
 
 use ancf_assembly::Assembled;
 use origami_scene::{build, parse_in, SceneError};
-use solver::integrator::{simulate, DriverOptions, GeneralizedAlpha, GeneralizedAlphaForm, Integrator, NewtonOptions};
+use solver::integrator::{
+    simulate, DriverOptions, GeneralizedAlpha, GeneralizedAlphaForm, Integrator, Newmark, NewtonOptions, RunStats,
+};
 use solver::statics::{StaticOptions, StaticSolver};
 use std::ops::ControlFlow;
 use std::path::Path;
@@ -29,6 +31,37 @@ pub fn integrate(sys: &mut Assembled, h: f64, steps: usize) -> Vec<State> {
     let times: Vec<f64> = states.iter().map(|s| s.0).collect();
     assert_eq!((stats.accepted_steps, stats.rejected_steps), (steps, 0), "times {times:?}");
     states
+}
+
+/// The energy-decaying mean-value scheme (α = 0.1, default Newton) at constant step `h` from rest
+/// at the reference to `t_end`: every accepted state, the initial one first, and the statistics.
+pub fn integrate_decaying(sys: &mut Assembled, h: f64, t_end: f64) -> (Vec<State>, RunStats) {
+    let q0 = sys.system.reference_free();
+    let v0 = vec![0.0; q0.len()];
+    let mut int = Newmark::energy_decaying(sys, 0.1, NewtonOptions::default()).unwrap();
+    int.initialize(sys, 0.0, &q0, &v0).unwrap();
+    let mut states = vec![(0.0, q0, v0)];
+    let record = |r: &solver::integrator::StepReport<'_>| {
+        states.push((r.t, r.q.to_vec(), r.v.to_vec()));
+        ControlFlow::Continue(())
+    };
+    let stats = simulate(&mut int, sys, &DriverOptions::new(t_end, h), record, |_| {}).unwrap();
+    (states, stats)
+}
+
+/// Whether the total energy (kinetic + elastic + connector + gravity) of `states` never grows from
+/// one to the next by more than 1e-9 of its largest magnitude.
+pub fn energy_never_grows(system: &ancf_assembly::System, states: &[State]) -> bool {
+    let mut ws = system.workspace();
+    let energy: Vec<f64> = states
+        .iter()
+        .map(|(t, q, v)| {
+            let e = system.energy(&mut ws, q, v, *t).unwrap();
+            e.kinetic + e.membrane + e.bending + e.connector_potential + e.gravity_potential
+        })
+        .collect();
+    let scale = energy.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+    energy.windows(2).all(|w| w[1] <= w[0] + 1e-9 * scale)
 }
 
 /// The seed's PET sheet as a `[sheet]` table (with a blank line after it).
