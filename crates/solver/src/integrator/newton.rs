@@ -72,16 +72,6 @@ impl PredictorRefresh {
     }
 }
 
-/// A converging iteration on a factorization formed within the attempt: increments that contract
-/// at least this fast (`‖Δq_k‖ ≤ 0.1 ‖Δq_{k−1}‖`) bound the error left in `q_{k+1}` by
-/// `‖Δq_k‖ ρ/(1 − ρ) ≤ 0.11 ‖Δq_k‖`, a ninth of the increment test's tolerance
-/// ([`Iteration::converged`]).
-pub(crate) const FRESH_CONTRACTION: f64 = 0.1;
-
-/// How far above its tolerance the mass-scaled residual may be when [`FRESH_CONTRACTION`]
-/// decides convergence.
-pub(crate) const FRESH_RESIDUAL_SLACK: f64 = 100.0;
-
 /// Where and how a step of size `h` evaluates and linearises its balance.
 struct StepPoint {
     /// Coefficients of S (without the mean-value `μ` term).
@@ -106,11 +96,6 @@ struct Iteration {
     inherited: bool,
     /// An inherited factorization was refreshed during the attempt.
     refreshed: bool,
-    /// A tangent was formed and factorized within the attempt.
-    formed: bool,
-    /// The contraction may decide convergence ([`FRESH_CONTRACTION`]; not for the mean-value
-    /// balance, whose energy statement holds to the residual left).
-    contraction_test: bool,
     /// Set when the last fresh-tangent update predicts convergence within the next update: that
     /// iteration then reuses the held factorization instead of forming and factorizing a tangent
     /// only to confirm convergence.
@@ -145,8 +130,6 @@ impl Iteration {
             refresh,
             inherited: !full && !refresh,
             refreshed: false,
-            formed: false,
-            contraction_test: true,
             predicted_converged: false,
             last_increment: f64::INFINITY,
             iters_on_factor: 0,
@@ -198,7 +181,6 @@ impl Iteration {
     /// A fresh factorization restarts the contraction estimate.
     fn factorized(&mut self) {
         self.refreshed = self.inherited;
-        self.formed = true;
         self.refresh = false;
         self.iters_on_factor = 0;
         self.prev_increment = f64::INFINITY;
@@ -210,28 +192,8 @@ impl Iteration {
         !self.full && self.iters_on_factor + 1 >= SLOW_STEP_ITERATIONS
     }
 
-    /// Both tests hold: the scaled increment and the mass-scaled residual. The residual test
-    /// guards against the false convergence of a stale factorization, whose small increments
-    /// can hide a residual in a soft mode (docs/solver.md); on a factorization formed within
-    /// the attempt whose increments contract by [`FRESH_CONTRACTION`] the increment is itself a
-    /// reliable error bound, and the residual only has to lie within
-    /// [`FRESH_RESIDUAL_SLACK`] of its tolerance (not with the mean-value balance: its energy
-    /// balance holds to the residual, so there the residual test always decides). That saves the iteration which, on the stiff
-    /// gradient DOFs of a sheet under a payload, only drives the residual from a few times its
-    /// tolerance below it after the solution has stopped changing (README main job at 0.25 ms:
-    /// increments 3e-8 against a tolerance of 1e-6 while the residual is 3e-6).
     fn converged(&self, options: &NewtonOptions) -> bool {
-        if self.increment > options.increment_tolerance {
-            return false;
-        }
-        if self.residual <= options.residual_tolerance {
-            return true;
-        }
-        let contracting = self.increment <= FRESH_CONTRACTION * self.prev_increment;
-        self.contraction_test
-            && self.formed
-            && contracting
-            && self.residual <= FRESH_RESIDUAL_SLACK * options.residual_tolerance
+        self.increment <= options.increment_tolerance && self.residual <= options.residual_tolerance
     }
 
     /// After an unconverged update: predicts convergence, and counts growth (full Newton) or
@@ -282,7 +244,6 @@ impl<S: ImplicitScheme> ImplicitIntegrator<S> {
         };
         let fresh = self.predictor_refresh.take();
         let mut st = Iteration::new(strategy, self.factor_h != Some(h) || fresh);
-        st.contraction_test = self.mean.is_none();
         self.scheme.predict(h, &self.now.start(self.t), &mut self.trial.q);
         for it in 1..=self.options.max_iterations {
             let tangent = st.wants_tangent(self.lu.is_factored());
@@ -510,33 +471,5 @@ mod tests {
         p.converged(true, true, false);
         p.converged(false, false, false);
         assert_eq!(takes(&mut p), 2);
-    }
-
-    #[test]
-    fn a_fast_contraction_on_a_fresh_factorization_decides_convergence_and_nothing_else_does() {
-        let options = NewtonOptions { increment_tolerance: 1e-6, residual_tolerance: 1e-6, ..NewtonOptions::default() };
-        let converging = || {
-            let mut st = Iteration::new(NewtonOptions::default().strategy, false);
-            (st.formed, st.increment, st.prev_increment, st.residual) = (true, 3e-8, 1.6e-6, 3e-6);
-            st
-        };
-        assert!(converging().converged(&options));
-        type Change = fn(&mut Iteration);
-        let cases: [(&str, Change); 5] = [
-            ("stale factorization", |st| st.formed = false),
-            ("slow contraction", |st| st.prev_increment = 2e-7),
-            ("residual beyond the slack", |st| st.residual = 2e-4),
-            ("increment above the tolerance", |st| st.increment = 2e-6),
-            ("mean-value balance", |st| st.contraction_test = false),
-        ];
-        for (what, change) in cases {
-            let mut st = converging();
-            change(&mut st);
-            assert!(!st.converged(&options), "{what}");
-        }
-        // Both tests met: converged whatever the contraction.
-        let mut st = converging();
-        (st.formed, st.residual) = (false, 5e-7);
-        assert!(st.converged(&options));
     }
 }
