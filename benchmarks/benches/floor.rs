@@ -43,3 +43,28 @@ fn solve(bencher: divan::Bencher) {
         solver.solve_in_place(&mut x).expect("solves");
     });
 }
+
+/// A tangent refresh's first half: the residual with `K` and `C` on the pattern.
+#[divan::bench(sample_count = 50)]
+fn residual_and_tangent(bencher: divan::Bencher) {
+    let built = main_job();
+    let system = &built.system;
+    let (q, v) = (system.reference_free(), vec![0.0; system.dof_free()]);
+    let mut ws = system.workspace();
+    let nnz = system.row_idx().len();
+    let (mut f, mut k, mut c) = (vec![0.0; q.len()], vec![0.0; nnz], vec![0.0; nnz]);
+    bencher.bench_local(|| {
+        let out = Output { force: &mut f, stiffness: Some(&mut k), damping: Some(&mut c) };
+        system.evaluate(&mut ws, &q, &v, 0.0, out).expect("evaluates");
+    });
+}
+
+/// A tangent refresh's second half: the numeric factorization of `S` (symbolic analysis reused).
+#[divan::bench(sample_count = 50)]
+fn factorize(bencher: divan::Bencher) {
+    let built = main_job();
+    let system = &built.system;
+    let (q, v) = (system.reference_free(), vec![0.0; system.dof_free()]);
+    let (mut solver, s) = factorized_iteration_matrix(system, &q, &v);
+    bencher.bench_local(|| solver.factorize(&s).expect("positive definite"));
+}

@@ -363,6 +363,55 @@ fn modified_newton_same_answer_fewer_factorizations() {
     assert_eq!(full.factorizations, full.newton_iterations);
 }
 
+/// Anderson mixing of modified Newton (`NewtonOptions::anderson_depth`) is a secant correction
+/// of the held factorization: the converged states agree with the plain iteration's to the
+/// Newton tolerance, and on a strongly nonlinear chain (cubic springs, large amplitude: the held
+/// tangent goes stale within a few iterations) it needs fewer iterations.
+#[test]
+fn anderson_mixing_changes_the_iterations_not_the_answer() {
+    let make = || {
+        let mut c = Chain::new(&[1.0, 1.0, 1.0], &[10.0, 10.0, 10.0]).with_mass_coupling(0.1);
+        c.k3 = vec![5000.0, 3000.0, 4000.0];
+        c
+    };
+    let q0 = [0.3, -0.2, 0.4];
+    let v0 = [0.0, 1.0, 0.0];
+    let tol = 1e-9;
+    let mut results = vec![];
+    for anderson_depth in [0, 4] {
+        let mut sys = make();
+        let strategy = NewtonStrategy::Modified { contraction_limit: 0.9, refresh_after: 25 };
+        let opts = NewtonOptions {
+            strategy,
+            anderson_depth,
+            increment_tolerance: tol,
+            residual_tolerance: tol,
+            max_iterations: 50,
+            ..Default::default()
+        };
+        let mut int = GeneralizedAlpha::new(&sys, 0.8, GeneralizedAlphaForm::ArnoldBruls, opts).unwrap();
+        int.initialize(&mut sys, 0.0, &q0, &v0).unwrap();
+        let run = run_to(&mut int, &mut sys, 1.0, 5e-3);
+        println!("depth {anderson_depth}: iterations {}, factorizations {}", run.newton_iterations, run.factorizations);
+        results.push((int.position().to_vec(), run));
+    }
+    let (plain, plain_run) = &results[0];
+    let (mixed, mixed_run) = &results[1];
+    // 200 steps, each converged to 1e-9 (scaled): the histories may separate by the accumulated
+    // per-step tolerance, ~2e-7, far below the 0.3 amplitude.
+    for (a, b) in plain.iter().zip(mixed) {
+        assert!((a - b).abs() < 1e-6, "{plain:?} vs {mixed:?}");
+    }
+    assert!(
+        mixed_run.newton_iterations < plain_run.newton_iterations,
+        "{} vs {}",
+        mixed_run.newton_iterations,
+        plain_run.newton_iterations
+    );
+    let bad = NewtonOptions { anderson_depth: 9, strategy: NewtonStrategy::MODIFIED, ..Default::default() };
+    assert!(GeneralizedAlpha::new(&make(), 0.8, GeneralizedAlphaForm::ArnoldBruls, bad).is_err());
+}
+
 fn stiff_duffing() -> Chain {
     let mut c = Chain::new(&[1.0], &[1.0]);
     c.k3 = vec![1e4];

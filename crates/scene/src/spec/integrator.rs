@@ -227,8 +227,9 @@ pub const DEFAULT_ACCURACY: f64 = 0.01;
 
 /// Default Newton tolerance (scaled increment and residual) of a scene. Chosen from the
 /// validated scenes' data (docs/solver.md): against full Newton at 1e-10, modified Newton at 1e-6
-/// moves the main job's marker history by 1.5e-7 and its fold angle by 6.3e-7 of their ranges,
-/// the rigid pendulum's tip by 2.6e-8.
+/// (Anderson-mixed, refreshes deferred to the residual) moves the main job's marker history by
+/// 1.1e-6 and its fold angle by 6.5e-6 of their ranges, the rigid pendulum's tip by 1.8e-6. At
+/// 1e-5 the rigid pendulum's tip moves 2.9e-4 of its range, more than the 1e-4 a default may.
 pub const DEFAULT_TOLERANCE: f64 = 1e-6;
 
 /// Default Newton tolerance of the energy-conserving and energy-decaying Newmark forms

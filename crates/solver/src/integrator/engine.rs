@@ -5,6 +5,7 @@
 
 use std::time::Instant;
 
+use super::anderson::Anderson;
 use super::mean_value::MeanValue;
 use super::newton::{AttemptError, PredictorRefresh};
 use super::{Counters, ImplicitScheme, Integrator, NewtonOptions, NewtonStrategy, StepStart, StepStats};
@@ -76,6 +77,8 @@ pub struct ImplicitIntegrator<S> {
     pub(super) factor_h: Option<f64>,
     /// Which steps start on a fresh tangent (modified Newton, [`PredictorRefresh`]).
     pub(super) predictor_refresh: PredictorRefresh,
+    /// Anderson mixing of modified Newton's increments ([`NewtonOptions::anderson_depth`]).
+    pub(super) anderson: Anderson,
     /// Time before the last accepted step, while that step can still be reverted.
     t_prev: Option<f64>,
     pub(super) counters: Counters,
@@ -123,6 +126,7 @@ impl<S: ImplicitScheme> ImplicitIntegrator<S> {
             res_diag: z(),
             factor_h: None,
             predictor_refresh: PredictorRefresh::default(),
+            anderson: Anderson::new(n, options.anderson_depth),
             t_prev: None,
             counters: Counters::default(),
         })

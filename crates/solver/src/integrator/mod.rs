@@ -96,7 +96,12 @@
 //!   iterations on the same factorization (default 8), when the step size changes, at the first
 //!   iteration of a retried step, at the start, and at the first iteration of a step after one
 //!   that took 4 or more iterations on its factorization (`SLOW_STEP_ITERATIONS`: that
-//!   factorization contracts slowly; 27 % fewer iterations on the README main job). (A rule that refreshed as soon as the observed
+//!   factorization contracts slowly; 27 % fewer iterations on the README main job). A refresh
+//!   decided after an update waits for the next residual when the residual's contraction
+//!   projects it below the tolerance: if it passes, that iteration solves with the held
+//!   factorization instead. Every update on a held factorization is Anderson-mixed with those of
+//!   the last [`NewtonOptions::anderson_depth`] iterations (`anderson.rs`), a secant correction of
+//!   the held matrix that costs no evaluation. (A rule that refreshed as soon as the observed
 //!   rate predicted more iterations than the budget left refreshed at almost every step of the
 //!   Miura-ori — 1002 factorizations in 1059 iterations against 38 — and cost twice the time: an
 //!   iteration on a held factorization costs one residual, a refresh a tangent and a
@@ -149,6 +154,7 @@
 //! Options are in `options.rs`, statistics in `stats.rs`, the [`simulate`] driver in `driver.rs`.
 
 mod adaptive;
+mod anderson;
 mod driver;
 mod engine;
 mod generalized_alpha;

@@ -113,6 +113,8 @@ struct Iteration {
     /// Residual backtracking (`max_backtracks`): residual of the iterate the last update came
     /// from, λ the fraction of that update applied, and the halvings so far.
     prev_residual: f64,
+    /// The residual of the iterate before that one (the residual's contraction).
+    older_residual: f64,
     lambda: f64,
     backtracks: usize,
 }
@@ -140,6 +142,7 @@ impl Iteration {
             increment: f64::NAN,
             worst: 0,
             prev_residual: f64::INFINITY,
+            older_residual: f64::INFINITY,
             lambda: 1.0,
             backtracks: 0,
         }
@@ -169,6 +172,7 @@ impl Iteration {
         if !finite {
             return Err(AttemptError::newton(NewtonFailure::NonFinite, it, f64::NAN, self.increment, self.worst));
         }
+        self.older_residual = self.prev_residual;
         self.prev_residual = self.residual;
         if it == 1 {
             self.first_residual = self.residual.max(options.residual_tolerance);
@@ -190,6 +194,19 @@ impl Iteration {
     /// last factorization (modified Newton).
     fn slow_on_held_factorization(&self) -> bool {
         !self.full && self.iters_on_factor + 1 >= SLOW_STEP_ITERATIONS
+    }
+
+    /// Modified Newton, a refresh decided after the last update: whether to look at the next
+    /// residual first. When the residual's own contraction projects it below the tolerance
+    /// (`r_k² / r_{k−1} ≤ tol`), the iteration evaluates without a tangent, and solves with the
+    /// held factorization if the residual indeed passes (it then usually converges); otherwise it
+    /// evaluates again with the tangent. Without that projection the refresh goes ahead at once:
+    /// a residual evaluated only to be redone costs more than the rare refresh it saves.
+    fn may_pass_without_refresh(&self, it: usize, factored: bool, options: &NewtonOptions) -> bool {
+        !self.full
+            && it > 1
+            && factored
+            && self.residual * self.residual <= options.residual_tolerance * self.older_residual
     }
 
     fn converged(&self, options: &NewtonOptions) -> bool {
@@ -245,10 +262,21 @@ impl<S: ImplicitScheme> ImplicitIntegrator<S> {
         let fresh = self.predictor_refresh.take();
         let mut st = Iteration::new(strategy, self.factor_h != Some(h) || fresh);
         self.scheme.predict(h, &self.now.start(self.t), &mut self.trial.q);
+        self.anderson.restart();
         for it in 1..=self.options.max_iterations {
-            let tangent = st.wants_tangent(self.lu.is_factored());
-            let form_time = self.residual(system, h, &point, tangent, stats)?;
-            let finite = self.residual_norm(&mut st, stats);
+            let mut tangent = st.wants_tangent(self.lu.is_factored());
+            let deferred = tangent && st.may_pass_without_refresh(it, self.lu.is_factored(), &self.options);
+            let mut form_time = self.residual(system, h, &point, tangent && !deferred, stats)?;
+            let mut finite = self.residual_norm(&mut st, stats);
+            if deferred {
+                if finite && st.residual <= self.options.residual_tolerance {
+                    tangent = false;
+                } else {
+                    stats.residuals.pop();
+                    form_time = self.residual(system, h, &point, true, stats)?;
+                    finite = self.residual_norm(&mut st, stats);
+                }
+            }
             if st.should_backtrack(it, finite, self.options.max_backtracks) {
                 self.backtrack(&mut st);
                 continue;
@@ -259,6 +287,7 @@ impl<S: ImplicitScheme> ImplicitIntegrator<S> {
                     return Err(st.fail(NewtonFailure::SingularMatrix, it));
                 }
                 st.factorized();
+                self.anderson.restart();
             }
             let solved = self.solve_increment(point.factor, stats);
             stats.newton_iterations = it;
@@ -413,15 +442,25 @@ impl<S: ImplicitScheme> ImplicitIntegrator<S> {
         sres.is_ok()
     }
 
-    /// `q_{n+1} += Δq` and the scaled increment norm into `st`; `false` if it is not finite.
+    /// The scaled increment norm into `st`, then `q_{n+1} += Δq` — with modified Newton the
+    /// Anderson-mixed step ([`Anderson`](super::anderson::Anderson)); the convergence test keeps
+    /// measuring the plain increment. `false` if the increment is not finite.
     fn apply_increment(&mut self, st: &mut Iteration) -> bool {
-        st.increment = 0.0;
         (st.lambda, st.backtracks) = (1.0, 0);
+        st.increment = 0.0;
         for i in 0..self.layout.dof {
-            self.trial.q[i] += self.dq[i];
             st.increment = st.increment.max((self.dq[i] * self.layout.inv_scale[i]).abs());
         }
-        st.increment.is_finite()
+        if !st.increment.is_finite() {
+            return false;
+        }
+        if !st.full {
+            self.anderson.mix(&mut self.dq, &self.layout.inv_scale);
+        }
+        for i in 0..self.layout.dof {
+            self.trial.q[i] += self.dq[i];
+        }
+        true
     }
 
     /// The converged trial state's kinematics and physical acceleration.

@@ -56,6 +56,11 @@ pub struct NewtonOptions {
     /// every full update. Each halving costs one evaluation and counts against `max_iterations`.
     /// Applies to [`NewtonStrategy::Full`]; modified Newton refreshes its tangent instead.
     pub max_backtracks: usize,
+    /// Anderson acceleration of modified Newton (default 4): each iteration mixes its increment
+    /// with those of the last this many iterations on the same factorization (`anderson.rs`),
+    /// so a held factorization keeps converging fast while the tangent drifts; 0 takes the plain
+    /// increments. Ignored by [`NewtonStrategy::Full`].
+    pub anderson_depth: usize,
 }
 
 impl Default for NewtonOptions {
@@ -69,6 +74,7 @@ impl Default for NewtonOptions {
             method: FactorizationMethod::Cholesky,
             factorization: FactorizationKind::Auto,
             max_backtracks: 8,
+            anderson_depth: 4,
         }
     }
 }
@@ -93,6 +99,13 @@ impl NewtonOptions {
         }
         if self.max_iterations == 0 {
             return Err(SolverError::InvalidParameter { name: "max_iterations", value: 0.0, reason: "must be ≥ 1" });
+        }
+        if self.anderson_depth > super::anderson::MAX_DEPTH {
+            return Err(SolverError::InvalidParameter {
+                name: "anderson_depth",
+                value: self.anderson_depth as f64,
+                reason: "must be at most 8",
+            });
         }
         if let NewtonStrategy::Modified { contraction_limit, refresh_after } = self.strategy {
             if !(contraction_limit > 0.0 && contraction_limit < 1.0) {
