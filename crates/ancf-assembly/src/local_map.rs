@@ -79,16 +79,26 @@ impl LocalMap {
 
     /// `values += Gᵀ K G` on the pattern, `k` the dense row-major `(3n)²` local matrix of `n`
     /// slots.
+    ///
+    /// Loops by term and component, so no index is divided per entry; each entry gets
+    /// `c_i · c_j · k` in the same order as an entry-by-entry loop (bitwise the same values).
     pub(crate) fn scatter_matrix(&self, values: &mut [f64], k: &[f64], slots: usize) {
         let (n3, m) = (3 * slots, self.rows.len());
-        for i in 0..m {
-            let ci = self.coeff[i / 3];
-            let li = 3 * self.slot_of[i / 3] as usize + i % 3;
-            for j in 0..m {
-                let idx = self.scatter[i * m + j];
-                if idx != NONE {
-                    let lj = 3 * self.slot_of[j / 3] as usize + j % 3;
-                    values[idx as usize] += ci * self.coeff[j / 3] * k[li * n3 + lj];
+        for (ti, (&ci, &si)) in self.coeff.iter().zip(self.slot_of.iter()).enumerate() {
+            for a in 0..3 {
+                let i = 3 * ti + a;
+                let li = 3 * si as usize + a;
+                let k_row = &k[li * n3..(li + 1) * n3];
+                let positions = &self.scatter[i * m..(i + 1) * m];
+                for (tj, (&cj, &sj)) in self.coeff.iter().zip(self.slot_of.iter()).enumerate() {
+                    let cij = ci * cj;
+                    let lj = 3 * sj as usize;
+                    for b in 0..3 {
+                        let idx = positions[3 * tj + b];
+                        if idx != NONE {
+                            values[idx as usize] += cij * k_row[lj + b];
+                        }
+                    }
                 }
             }
         }
@@ -100,5 +110,66 @@ impl LocalMap {
 pub(crate) fn gather(slots: &[SlotRef], full: &[Vec3], e: &mut [Vec3]) {
     for (ek, s) in e.iter_mut().zip(slots) {
         *ek = s.value(full);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `Gᵀ K G` scattered into a dense pattern equals the dense product: three slots over four
+    /// unknowns (a plain slot, a scaled one, a two-term combination), one unknown's z fixed.
+    #[test]
+    fn scatter_matrix_is_the_dense_triple_product() {
+        let slots = [
+            SlotRef::plain(0),
+            SlotRef::scaled(2, -0.75),
+            SlotRef::combination(&[(1, 0.5), (3, 1.5)]).expect("two terms fit"),
+        ];
+        // Free DOF: unknowns 0..4 × xyz, except unknown 3's z.
+        let mut next = 0u32;
+        let dof_index: Vec<[u32; 3]> = (0..4)
+            .map(|g| {
+                let mut row = [NONE; 3];
+                for (c, r) in row.iter_mut().enumerate() {
+                    if !(g == 3 && c == 2) {
+                        *r = next;
+                        next += 1;
+                    }
+                }
+                row
+            })
+            .collect();
+        let n = next as usize;
+        let mut map = LocalMap::new(&dof_index, &slots);
+        map.set_scatter(|i, j| if i == NONE || j == NONE { NONE } else { i * n as u32 + j });
+        let n3 = 3 * slots.len();
+        let k: Vec<f64> = (0..n3 * n3).map(|x| ((x * 37 % 101) as f64 - 50.0) / 7.0).collect();
+        let mut values = vec![0.0; n * n];
+        map.scatter_matrix(&mut values, &k, slots.len());
+        // Dense G (n × 3·slots): column (slot, c) holds coefficient at (unknown, c).
+        let mut g = vec![0.0; n * n3];
+        for (s, slot) in slots.iter().enumerate() {
+            for (u, c) in slot.terms() {
+                for comp in 0..3 {
+                    let row = dof_index[u][comp];
+                    if row != NONE {
+                        g[row as usize * n3 + 3 * s + comp] += c;
+                    }
+                }
+            }
+        }
+        for r in 0..n {
+            for col in 0..n {
+                let mut expected = 0.0;
+                for a in 0..n3 {
+                    for b in 0..n3 {
+                        expected += g[r * n3 + a] * k[a * n3 + b] * g[col * n3 + b];
+                    }
+                }
+                // Sums of at most four O(10) products: rounding far below 1e-12.
+                approx::assert_abs_diff_eq!(values[r * n + col], expected, epsilon = 1e-12);
+            }
+        }
     }
 }
