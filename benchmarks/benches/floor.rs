@@ -17,11 +17,17 @@ fn main_job() -> origami_scene::BuiltScene {
     origami_scene::build(&scene).expect("the main job's scene builds")
 }
 
+/// The main job built, with its reference state and zero velocity (the state every bench uses).
+fn main_job_at_rest() -> (origami_scene::BuiltScene, Vec<f64>, Vec<f64>) {
+    let built = main_job();
+    let (q, v) = (built.system.reference_free(), vec![0.0; built.system.dof_free()]);
+    (built, q, v)
+}
+
 #[divan::bench(sample_count = 50)]
 fn residual(bencher: divan::Bencher) {
-    let built = main_job();
+    let (built, q, v) = main_job_at_rest();
     let system = &built.system;
-    let (q, v) = (system.reference_free(), vec![0.0; system.dof_free()]);
     let mut ws = system.workspace();
     let mut f = vec![0.0; q.len()];
     bencher.bench_local(|| {
@@ -32,9 +38,8 @@ fn residual(bencher: divan::Bencher) {
 
 #[divan::bench(sample_count = 50)]
 fn solve(bencher: divan::Bencher) {
-    let built = main_job();
+    let (built, q, v) = main_job_at_rest();
     let system = &built.system;
-    let (q, v) = (system.reference_free(), vec![0.0; system.dof_free()]);
     let (mut solver, _) = factorized_iteration_matrix(system, &q, &v);
     let rhs: Vec<f64> = (0..q.len()).map(|i| (i as f64 * 0.37).sin()).collect();
     let mut x = rhs.clone();
@@ -47,9 +52,8 @@ fn solve(bencher: divan::Bencher) {
 /// A tangent refresh's first half: the residual with `K` and `C` on the pattern.
 #[divan::bench(sample_count = 50)]
 fn residual_and_tangent(bencher: divan::Bencher) {
-    let built = main_job();
+    let (built, q, v) = main_job_at_rest();
     let system = &built.system;
-    let (q, v) = (system.reference_free(), vec![0.0; system.dof_free()]);
     let mut ws = system.workspace();
     let nnz = system.row_idx().len();
     let (mut f, mut k, mut c) = (vec![0.0; q.len()], vec![0.0; nnz], vec![0.0; nnz]);
@@ -62,9 +66,8 @@ fn residual_and_tangent(bencher: divan::Bencher) {
 /// A tangent refresh's second half: the numeric factorization of `S` (symbolic analysis reused).
 #[divan::bench(sample_count = 50)]
 fn factorize(bencher: divan::Bencher) {
-    let built = main_job();
+    let (built, q, v) = main_job_at_rest();
     let system = &built.system;
-    let (q, v) = (system.reference_free(), vec![0.0; system.dof_free()]);
     let (mut solver, s) = factorized_iteration_matrix(system, &q, &v);
     bencher.bench_local(|| solver.factorize(&s).expect("positive definite"));
 }

@@ -267,16 +267,16 @@ impl<S: ImplicitScheme> ImplicitIntegrator<S> {
             let mut tangent = st.wants_tangent(self.lu.is_factored());
             let deferred = tangent && st.may_pass_without_refresh(it, self.lu.is_factored(), &self.options);
             let mut form_time = self.residual(system, h, &point, tangent && !deferred, stats)?;
-            let mut finite = self.residual_norm(&mut st, stats);
+            let mut finite = self.residual_norm(&mut st);
             if deferred {
                 if finite && st.residual <= self.options.residual_tolerance {
                     tangent = false;
                 } else {
-                    stats.residuals.pop();
                     form_time = self.residual(system, h, &point, true, stats)?;
-                    finite = self.residual_norm(&mut st, stats);
+                    finite = self.residual_norm(&mut st);
                 }
             }
+            stats.residuals.push(if finite { st.residual } else { f64::NAN });
             if st.should_backtrack(it, finite, self.options.max_backtracks) {
                 self.backtrack(&mut st);
                 continue;
@@ -373,9 +373,9 @@ impl<S: ImplicitScheme> ImplicitIntegrator<S> {
         Ok(())
     }
 
-    /// `r −= Q` and the scaled residual norm with its worst DOF into `st`; records it in the
-    /// step's history. Returns whether the residual is finite.
-    fn residual_norm(&mut self, st: &mut Iteration, stats: &mut StepStats) -> bool {
+    /// `r −= Q` and the scaled residual norm with its worst DOF into `st` (the caller records it
+    /// in the step's history, once per iterate). Returns whether the residual is finite.
+    fn residual_norm(&mut self, st: &mut Iteration) -> bool {
         st.residual = 0.0;
         st.worst = 0;
         let mut finite = true;
@@ -392,7 +392,6 @@ impl<S: ImplicitScheme> ImplicitIntegrator<S> {
                 st.worst = i;
             }
         }
-        stats.residuals.push(if finite { st.residual } else { f64::NAN });
         finite
     }
 

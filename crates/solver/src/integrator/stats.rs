@@ -37,10 +37,6 @@ impl ResidualHistory {
             self.len += 1;
         }
     }
-    /// Drops the last value (an evaluation repeated at the same iterate).
-    pub(crate) fn pop(&mut self) {
-        self.len = self.len.saturating_sub(1);
-    }
     /// Forgets all values.
     pub fn clear(&mut self) {
         self.len = 0;
