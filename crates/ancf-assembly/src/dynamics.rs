@@ -59,6 +59,10 @@ impl<S: Borrow<System>> solver::SecondOrderSystem for Assembled<S> {
         self.system.borrow().dof_scale(dof)
     }
 
+    fn corotation(&self) -> Option<solver::corotation::Corotation> {
+        self.system.borrow().corotation()
+    }
+
     fn describe_dof(&self, dof: usize) -> String {
         self.system.borrow().describe_dof(dof)
     }

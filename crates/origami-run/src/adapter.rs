@@ -63,6 +63,9 @@ impl SecondOrderSystem for Timed<'_> {
     fn dof_scale(&self, dof: usize) -> f64 {
         self.inner.dof_scale(dof)
     }
+    fn corotation(&self) -> Option<solver::corotation::Corotation> {
+        self.inner.corotation()
+    }
     fn describe_dof(&self, dof: usize) -> String {
         self.inner.describe_dof(dof)
     }

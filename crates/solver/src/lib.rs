@@ -17,6 +17,9 @@
 //!   factorizations many times, in-place solves into preallocated scratch, the iteration matrix
 //!   `S = m·M + d·C + k·K` on the shared pattern, and a 1-norm condition estimate.
 //! * [`cholesky`] — sparse supernodal LLᵀ (AMD ordering) of the symmetrised iteration matrix.
+//! * [`corotation`] — groups of 3-vector unknowns that turn together
+//!   ([`SecondOrderSystem::corotation`]), so that modified Newton solves with its held
+//!   factorization rotated to the current iterate, `T S₀⁻¹ Tᵀ`.
 //! * [`ordering`] — nested dissection of the pattern's graph, and the flop count by which the
 //!   Cholesky keeps it or AMD.
 //! * [`iteration_solver`] — the solver the Newton iterations use: Cholesky first, LU for any
@@ -40,6 +43,7 @@
 #![warn(missing_docs)]
 
 pub mod cholesky;
+pub mod corotation;
 pub mod integrator;
 pub mod iteration_solver;
 pub mod linear;
@@ -161,6 +165,11 @@ pub trait SecondOrderSystem {
     /// Characteristic magnitude of each DOF for scale-aware convergence tests (default 1).
     fn dof_scale(&self, _dof: usize) -> f64 {
         1.0
+    }
+    /// Groups of 3-vector unknowns that turn together, so that modified Newton can corotate its
+    /// held factorization ([`corotation`]); default `None` (the held matrix is used as formed).
+    fn corotation(&self) -> Option<corotation::Corotation> {
+        None
     }
     /// Human-readable description of a DOF for diagnostics (default "dof N").
     fn describe_dof(&self, dof: usize) -> String {

@@ -8,6 +8,7 @@
 //! the energy split (`energy`) and what a state means in model terms (`queries`).
 
 mod constant;
+mod corotation;
 mod dof_map;
 mod energy;
 mod evaluate;

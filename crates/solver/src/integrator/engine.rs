@@ -9,6 +9,7 @@ use super::anderson::Anderson;
 use super::mean_value::MeanValue;
 use super::newton::{AttemptError, PredictorRefresh};
 use super::{Counters, ImplicitScheme, Integrator, NewtonOptions, NewtonStrategy, StepStart, StepStats};
+use crate::corotation::Corotator;
 use crate::iteration_solver::IterationSolver;
 use crate::linear::IterationCoefficients;
 use crate::{Evaluation, NewtonFailure, Request, SecondOrderSystem, SolverError, SparseMass, SystemLayout};
@@ -84,6 +85,8 @@ pub struct ImplicitIntegrator<S> {
     pub(super) counters: Counters,
     /// Mean-value balance only ([`ImplicitScheme::mean_value_balance`]).
     pub(super) mean: Option<MeanValue>,
+    /// Corotation of the held factorization ([`SecondOrderSystem::corotation`]).
+    pub(super) corotation: Option<Corotator>,
 }
 
 fn check_len(what: &'static str, x: &[f64], n: usize) -> Result<(), SolverError> {
@@ -104,6 +107,10 @@ impl<S: ImplicitScheme> ImplicitIntegrator<S> {
         let layout = SystemLayout::new(system, true)?;
         let (n, nnz) = (layout.dof, layout.nnz);
         let lu = IterationSolver::new(n, system.pattern(), options.method, options.factorization)?;
+        let corotation = system.corotation().filter(|_| options.corotate);
+        if let Some(c) = &corotation {
+            c.validate(n)?;
+        }
         let z = || vec![0.0; n];
         Ok(Self {
             mean: scheme.mean_value_balance().then(|| MeanValue::new(n)),
@@ -129,6 +136,7 @@ impl<S: ImplicitScheme> ImplicitIntegrator<S> {
             anderson: Anderson::new(n, options.anderson_depth),
             t_prev: None,
             counters: Counters::default(),
+            corotation: corotation.map(Corotator::new),
         })
     }
 

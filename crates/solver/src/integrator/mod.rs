@@ -101,7 +101,10 @@
 //!   projects it below the tolerance: if it passes, that iteration solves with the held
 //!   factorization instead. Every update on a held factorization is Anderson-mixed with those of
 //!   the last [`NewtonOptions::anderson_depth`] iterations (`anderson.rs`), a secant correction of
-//!   the held matrix that costs no evaluation. (A rule that refreshed as soon as the observed
+//!   the held matrix that costs no evaluation. When the system describes groups that turn
+//!   together ([`SecondOrderSystem::corotation`]), each held solve is corotated to the iterate,
+//!   `T S₀⁻¹ Tᵀ` ([`crate::corotation`], [`NewtonOptions::corotate`]): a factorization then
+//!   stays good while facets turn. (A rule that refreshed as soon as the observed
 //!   rate predicted more iterations than the budget left refreshed at almost every step of the
 //!   Miura-ori — 1002 factorizations in 1059 iterations against 38 — and cost twice the time: an
 //!   iteration on a held factorization costs one residual, a refresh a tangent and a

@@ -289,7 +289,7 @@ impl<S: ImplicitScheme> ImplicitIntegrator<S> {
                 st.factorized();
                 self.anderson.restart();
             }
-            let solved = self.solve_increment(point.factor, stats);
+            let solved = self.solve_increment(point.factor, !tangent, stats);
             stats.newton_iterations = it;
             if !solved {
                 return Err(st.fail(NewtonFailure::SingularMatrix, it));
@@ -418,18 +418,33 @@ impl<S: ImplicitScheme> ImplicitIntegrator<S> {
             return false;
         }
         self.factor_h = Some(h);
+        if let Some(c) = self.corotation.as_mut() {
+            c.anchor(&self.trial.q);
+        }
         true
     }
 
-    /// `Δq` from `S Δq = −R / f` with the held factorization (and the mean-value rank-one
-    /// correction); `false` if the solve failed.
-    fn solve_increment(&mut self, factor: f64, stats: &mut StepStats) -> bool {
+    /// `Δq` from `S Δq = −R / f` with the held factorization — corotated to the iterate when it
+    /// was formed at an earlier one (`held`) — and the mean-value rank-one correction; `false` if
+    /// the solve failed.
+    fn solve_increment(&mut self, factor: f64, held: bool, stats: &mut StepStats) -> bool {
         let start = Instant::now();
         let scale = 1.0 / factor;
         for i in 0..self.layout.dof {
             self.dq[i] = -self.r[i] * scale;
         }
+        // Corotation of the held factorization (`crate::corotation`): Δq = T S₀⁻¹ Tᵀ b.
+        // Skipped on a factorization formed at this iterate (T = I) and for the mean-value
+        // balance, whose rank-one correction solves with the held factorization as formed.
+        let corotate = held && self.mean.is_none();
+        if let Some(c) = self.corotation.as_mut().filter(|_| corotate) {
+            c.update(&self.trial.q);
+            c.apply(&mut self.dq, true);
+        }
         let mut sres = self.lu.solve_in_place(&mut self.dq);
+        if let Some(c) = self.corotation.as_ref().filter(|_| corotate) {
+            c.apply(&mut self.dq, false);
+        }
         if let Some(m) = self.mean.as_mut().filter(|_| sres.is_ok()) {
             sres = m.rank_one_correction(&mut self.lu, &mut self.dq, &mut self.counters);
         }

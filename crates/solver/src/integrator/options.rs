@@ -61,6 +61,13 @@ pub struct NewtonOptions {
     /// so a held factorization keeps converging fast while the tangent drifts; 0 takes the plain
     /// increments. Ignored by [`NewtonStrategy::Full`].
     pub anderson_depth: usize,
+    /// Corotate modified Newton's held factorization to each iterate (default `true`) when the
+    /// system describes groups that turn together ([`SecondOrderSystem::corotation`]; the
+    /// module [`crate::corotation`] says why). It changes the iteration matrix only, not the
+    /// converged answer. Ignored by [`NewtonStrategy::Full`] and by the mean-value balance.
+    ///
+    /// [`SecondOrderSystem::corotation`]: crate::SecondOrderSystem::corotation
+    pub corotate: bool,
 }
 
 impl Default for NewtonOptions {
@@ -75,6 +82,7 @@ impl Default for NewtonOptions {
             factorization: FactorizationKind::Auto,
             max_backtracks: 8,
             anderson_depth: 4,
+            corotate: true,
         }
     }
 }
