@@ -5,8 +5,8 @@
 use ancf_assembly::{Assembled, Model, System};
 use ancf_element::Vec3;
 use rigid_body::{add_body, Attachment, BodyDefinition, MassProperties, PlacedBody, RigidBody, Shape};
-use solver::integrator::NewtonOptions;
 use solver::integrator::{simulate, DriverOptions, GeneralizedAlpha, GeneralizedAlphaForm, Integrator, Newmark};
+use solver::integrator::{NewtonOptions, NewtonStrategy};
 use std::f64::consts::PI;
 use std::ops::ControlFlow;
 
@@ -45,7 +45,9 @@ fn elliptic_k(k: f64) -> f64 {
 /// distance `length` at angle `theta0` from the downward vertical in the XZ plane; returns the
 /// measured period (mean of full periods from upward zero crossings of the centre's x) and the
 /// worst rigidity error.
-fn pendulum_period(theta0: f64, length: f64, periods: f64) -> (f64, f64, f64) {
+/// A box on a ball joint to ground, its centre `length` below the pivot turned by `theta0`
+/// about y: the system, the body and the exact period.
+fn pendulum(theta0: f64, length: f64) -> (System, PlacedBody, f64) {
     let shape = Shape::Box { size: [0.1, 0.06, 0.04] };
     let props = MassProperties::of_shape(&shape, 1.2).unwrap();
     let center = Vec3::new(length * theta0.sin(), 0.0, -length * theta0.cos());
@@ -63,7 +65,11 @@ fn pendulum_period(theta0: f64, length: f64, periods: f64) -> (f64, f64, f64) {
     let pivot_inertia = props.inertia[(1, 1)] + 1.2 * length * length;
     let t0 = 2.0 * PI * (pivot_inertia / (1.2 * G * length)).sqrt();
     let exact = t0 * 2.0 / PI * elliptic_k((0.5 * theta0).sin());
-    let system = System::new(model).unwrap();
+    (System::new(model).unwrap(), body, exact)
+}
+
+fn pendulum_period(theta0: f64, length: f64, periods: f64) -> (f64, f64, f64) {
+    let (system, body, exact) = pendulum(theta0, length);
     let mut sys = Assembled::new(system);
     let q0 = sys.system.reference_free();
     let v0 = vec![0.0; q0.len()];
@@ -265,4 +271,46 @@ fn a_welded_body_turns_with_the_node_frame() {
     assert!(mismatch < 1e-6, "body axes off the node frame by {mismatch:e}");
     assert!(RigidBody::rigidity_error(&e) < 1e-6);
     assert_eq!(e[0], full[sys.system.model().nodes()[tip].position]);
+}
+
+/// Modified Newton corotates its held factorization with the body (the assembly's corotation map
+/// takes a body's `u₁`, `u₂` as its frame, `solver::corotation`): the stiff rigidity penalty
+/// turns with the body, so on the 120° pendulum a held factorization stays good. The same
+/// history to the Newton tolerance, with far fewer factorizations.
+#[test]
+fn modified_newton_corotates_its_factorization_with_the_body() {
+    let mut runs = vec![];
+    for corotate in [false, true] {
+        let (system, _, exact) = pendulum(120f64.to_radians(), 0.3);
+        let mut sys = Assembled::new(system);
+        let q0 = sys.system.reference_free();
+        let v0 = vec![0.0; q0.len()];
+        let tol = 1e-8;
+        let options = NewtonOptions {
+            strategy: NewtonStrategy::MODIFIED,
+            corotate,
+            increment_tolerance: tol,
+            residual_tolerance: tol,
+            ..NewtonOptions::default()
+        };
+        let mut integrator = GeneralizedAlpha::new(&sys, 0.9, GeneralizedAlphaForm::ArnoldBruls, options).unwrap();
+        integrator.initialize(&mut sys, 0.0, &q0, &v0).unwrap();
+        let h = exact / 500.0;
+        for _ in 0..500 {
+            integrator.step(&mut sys, h).unwrap();
+        }
+        let factorizations = integrator.counters().factorizations;
+        println!(
+            "corotate {corotate}: {factorizations} factorizations, {} iterations",
+            integrator.counters().newton_iterations
+        );
+        runs.push((integrator.position().to_vec(), factorizations));
+    }
+    let ((plain, plain_f), (corotated, corotated_f)) = (&runs[0], &runs[1]);
+    // One period in 500 steps, each converged to 1e-8 of the 0.3 m scale: the states agree to
+    // the accumulated tolerance, far below the body size.
+    for (a, b) in plain.iter().zip(corotated) {
+        assert!((a - b).abs() < 1e-5, "{a} vs {b}");
+    }
+    assert!(corotated_f * 5 < *plain_f, "{corotated_f} vs {plain_f}");
 }

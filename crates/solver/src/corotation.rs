@@ -98,8 +98,9 @@ pub struct Corotator {
     now: Vec<Option<Mat3>>,
     /// Weighted sums of each group's frame sources (scratch).
     sums: Vec<[[f64; 3]; 2]>,
-    /// Rotation of each group from the anchor to the current iterate.
-    rotation: Vec<Mat3>,
+    /// Rotation of each group from the anchor to the current iterate (`None`: a degenerate
+    /// frame, the group does not count).
+    rotation: Vec<Option<Mat3>>,
     /// Rotation of each vector (its groups' orthonormalised mean).
     vector_rotation: Vec<Mat3>,
 }
@@ -115,7 +116,7 @@ impl Corotator {
             anchor: vec![None; g],
             now: vec![None; g],
             sums: vec![[[0.0; 3]; 2]; g],
-            rotation: vec![IDENTITY; g],
+            rotation: vec![None; g],
             vector_rotation: vec![IDENTITY; v],
         }
     }
@@ -142,7 +143,8 @@ impl Corotator {
     }
 
     /// The rotations from the anchor to the iterate `q`: `R = E(q) E(q₀)ᵀ` per group, and per
-    /// vector the orthonormalised mean of its groups' rotations.
+    /// vector the orthonormalised mean of the rotations of its groups with a frame (the identity
+    /// when none has one).
     pub fn update(&mut self, q: &[f64]) {
         self.frames(q);
         for ((r, a), n) in self.rotation.iter_mut().zip(&self.anchor).zip(&self.now) {
@@ -154,19 +156,20 @@ impl Corotator {
                             *x = n[0][row] * a[0][col] + n[1][row] * a[1][col] + n[2][row] * a[2][col];
                         }
                     }
-                    r
+                    Some(r)
                 }
-                _ => IDENTITY,
+                _ => None,
             };
         }
         for (vr, (_, groups)) in self.vector_rotation.iter_mut().zip(&self.map.vectors) {
-            *vr = match groups.as_slice() {
-                [] => IDENTITY,
-                [g] => self.rotation[*g],
-                _ => {
+            let mut turning = groups.iter().filter_map(|g| self.rotation[*g].as_ref());
+            *vr = match (turning.next(), turning.next()) {
+                (None, _) => IDENTITY,
+                (Some(r), None) => *r,
+                (Some(first), Some(second)) => {
                     let mut sum = [[0.0; 3]; 2];
-                    for g in groups {
-                        for (s, c) in sum.iter_mut().zip(&self.rotation[*g]) {
+                    for r in [first, second].into_iter().chain(turning) {
+                        for (s, c) in sum.iter_mut().zip(r) {
                             for k in 0..3 {
                                 s[k] += c[k];
                             }
@@ -261,7 +264,7 @@ mod tests {
         for g in 0..2 {
             for c in 0..3 {
                 for k in 0..3 {
-                    assert_relative_eq!(state.rotation[g][c][k], r[c][k], epsilon = 1e-14);
+                    assert_relative_eq!(state.rotation[g].unwrap()[c][k], r[c][k], epsilon = 1e-14);
                 }
             }
         }
@@ -300,17 +303,41 @@ mod tests {
         }
     }
 
-    /// A degenerate frame (a group whose sources vanish) is not rotated.
+    /// A degenerate frame (a group whose sources vanish) does not count: alone, its vectors
+    /// are not rotated; shared, the other group's rotation is taken.
     #[test]
     fn a_degenerate_group_is_left_alone() {
         let q0 = vec![0.0; 15];
         let mut state = Corotator::new(two_groups());
         state.anchor(&q0);
         state.update(&[1.0; 15]);
-        assert_eq!(state.rotation[0], IDENTITY);
+        assert_eq!(state.rotation[0], None);
         let mut x: Vec<f64> = (0..15).map(f64::from).collect();
         let before = x.clone();
         state.apply(&mut x, true);
         assert_eq!(x, before);
+    }
+
+    /// A vector shared with a degenerate group turns with the other group alone.
+    #[test]
+    fn a_shared_vector_ignores_a_degenerate_group() {
+        let mut q0 = vec![0.0; 15];
+        q0[..6].copy_from_slice(&[1.0, 0.0, 0.0, 0.0, 1.0, 0.0]);
+        let r = rotation([0.0, 0.0, 1.0], 0.3);
+        let mut q = q0.clone();
+        for v in 0..2 {
+            let x = times(&r, &q0[3 * v..3 * v + 3]);
+            q[3 * v..3 * v + 3].copy_from_slice(&x);
+        }
+        let mut state = Corotator::new(two_groups());
+        state.anchor(&q0);
+        state.update(&q);
+        assert_eq!(state.rotation[1], None);
+        assert_eq!(state.vector_rotation[2], IDENTITY);
+        for c in 0..3 {
+            for k in 0..3 {
+                assert_relative_eq!(state.vector_rotation[4][c][k], r[c][k], epsilon = 1e-14);
+            }
+        }
     }
 }
