@@ -21,7 +21,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 /// Generalized-α (ρ∞ = 0.8) with a fixed `time_step` over `duration` (s) and the scene file's
-/// defaults for everything else (modified Newton, tolerance 1e-6, 25 iterations, 8 halvings).
+/// defaults for everything else (modified Newton with corotated factorizations, tolerance 1e-6, 25 iterations, 8 halvings).
 pub fn generalized_alpha(time_step: f64, duration: f64) -> IntegratorSettings {
     IntegratorSettings {
         kind: IntegratorKind::GeneralizedAlpha { rho_inf: 0.8 },
@@ -34,6 +34,7 @@ pub fn generalized_alpha(time_step: f64, duration: f64) -> IntegratorSettings {
         max_iterations: 25,
         max_step_halvings: 8,
         max_backtracks: None,
+        corotate: true,
     }
 }
 

@@ -726,3 +726,35 @@ vtk = false
     assert!((peak_seen - 200f64.to_radians()).abs() < 1e-6, "peak {}°", peak_seen.to_degrees());
     assert!(angles.windows(2).all(|w| (w[1] - w[0]).abs() < 11f64.to_radians()), "{angles:?}");
 }
+
+/// `integrator.corotate` (default on): the small simple fold with held factorizations
+/// corotated and not — the same probe histories to the Newton tolerance's effect (1e-6 scaled
+/// per step over 300 steps: 1e-4 of each range), fewer factorizations with it, and
+/// `summary.json` saying which ran.
+#[test]
+fn corotation_changes_the_factorizations_not_the_answer() {
+    let mut runs = vec![];
+    for corotate in ["true", "false"] {
+        let dir = temp_dir(&format!("corotate_{corotate}"));
+        let scene = simple_fold("[2, 2]", "0.1 ms", "30 ms", &format!("corotate = {corotate}"));
+        let (o, out) = run_scene(&dir, &scene);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let s = summary(&out);
+        assert_eq!(s["integrator"]["corotate"], serde_json::json!(corotate == "true"));
+        runs.push((csv(&out.join("probes.csv")).1, s["factorizations"].as_u64().unwrap()));
+    }
+    let ((with, with_f), (without, without_f)) = (&runs[0], &runs[1]);
+    assert_eq!(with.len(), without.len());
+    for col in 1..with[0].len() {
+        let (lo, hi) =
+            without.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), r| (l.min(r[col]), h.max(r[col])));
+        let range = hi - lo;
+        if range < 1e-9 {
+            continue; // the marker's y: on the symmetry plane, constant to rounding
+        }
+        let worst = with.iter().zip(without).map(|(a, b)| (a[col] - b[col]).abs()).fold(0.0, f64::max);
+        assert!(worst <= 1e-4 * range, "column {col}: {worst:e} of range {range:e}");
+    }
+    println!("factorizations {with_f} vs {without_f}");
+    assert!(with_f < without_f, "{with_f} vs {without_f} factorizations");
+}

@@ -235,6 +235,7 @@ fn newton_options(settings: &IntegratorSettings) -> NewtonOptions {
         max_iterations: settings.max_iterations,
         increment_tolerance: settings.tolerance,
         residual_tolerance: settings.tolerance,
+        corotate: settings.corotate,
         ..NewtonOptions::default()
     };
     match settings.max_backtracks {

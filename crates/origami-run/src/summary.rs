@@ -194,6 +194,10 @@ pub struct IntegratorSummary {
     pub max_step_halvings: usize,
     /// Line-search backtracks.
     pub max_backtracks: usize,
+    /// Held factorizations corotated to each iterate (`integrator.corotate`; absent in
+    /// summaries written before it existed, which had no corotation).
+    #[serde(default)]
+    pub corotate: bool,
 }
 
 /// The scheme of a run (`kind`).
@@ -261,6 +265,7 @@ impl IntegratorSummary {
             max_iterations: s.max_iterations,
             max_step_halvings: s.max_step_halvings,
             max_backtracks,
+            corotate: s.corotate,
         }
     }
 }

@@ -23,6 +23,7 @@ pub(crate) struct RawIntegrator {
     pub max_iterations: V,
     pub max_step_halvings: V,
     pub max_backtracks: V,
+    pub corotate: V,
     pub adaptive: V,
     pub accuracy: V,
     pub energy_conserving: V,
@@ -31,7 +32,7 @@ pub(crate) struct RawIntegrator {
 
 impl RawIntegrator {
     /// Every key with its value, for the kind checks.
-    fn keys(&self) -> [(&'static str, &V); 16] {
+    fn keys(&self) -> [(&'static str, &V); 17] {
         [
             ("kind", &self.kind),
             ("rho_inf", &self.rho_inf),
@@ -45,6 +46,7 @@ impl RawIntegrator {
             ("max_iterations", &self.max_iterations),
             ("max_step_halvings", &self.max_step_halvings),
             ("max_backtracks", &self.max_backtracks),
+            ("corotate", &self.corotate),
             ("adaptive", &self.adaptive),
             ("accuracy", &self.accuracy),
             ("energy_conserving", &self.energy_conserving),
@@ -54,7 +56,8 @@ impl RawIntegrator {
 }
 
 /// The keys every kind has.
-const COMMON: [&str; 6] = ["kind", "newton", "tolerance", "max_iterations", "max_step_halvings", "max_backtracks"];
+const COMMON: [&str; 7] =
+    ["kind", "newton", "tolerance", "max_iterations", "max_step_halvings", "max_backtracks", "corotate"];
 
 /// `[integrator]` with its line, being read.
 struct Table<'a> {
@@ -217,6 +220,7 @@ impl Table<'_> {
             max_iterations: self.count(cx, "max_iterations", &r.max_iterations, 1, 10_000)?.unwrap_or(25),
             max_step_halvings: self.count(cx, "max_step_halvings", &r.max_step_halvings, 0, 60)?.unwrap_or(8),
             max_backtracks: self.count(cx, "max_backtracks", &r.max_backtracks, 0, 60)?,
+            corotate: cx.boolean("integrator.corotate", &r.corotate, true)?,
         })
     }
 }

@@ -356,6 +356,9 @@ pub struct IntegratorSettings {
     /// Residual backtracking halvings per Newton update (`None`: the solver's default; 0 turns
     /// the line search off).
     pub max_backtracks: Option<usize>,
+    /// Modified Newton corotates its held factorization to each iterate (`integrator.corotate`,
+    /// default `true`; `solver::corotation`). Changes the iteration matrix only, not the answer.
+    pub corotate: bool,
 }
 
 /// Output settings (plain data for the CLI).
