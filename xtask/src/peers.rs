@@ -314,7 +314,8 @@ fn section(
     md.blank();
     md.line(&format!(
         "Settings, each code's defaults: ours {}, 4×4 Gauss points, the sparse Cholesky of the iteration \
-         matrix (LU where it is not positive definite: {} such factorizations in these runs), probes every \
+         matrix (Bunch–Kaufman LBLᵀ where it is not positive definite, LU where that meets a zero pivot: {} \
+         such factorizations in these runs), probes every \
          step, binary VTU frames every 10 ms; Exudyn's `SimulationSettings()` — generalized-α with spectral radius 0.9, modified Newton \
          (one Jacobian for the run unless it stalls), relative tolerance 1e-8, its dense linear \
          solver, 5×5 Gauss points, ASCII solution file every 10 ms — with the end time, the number \
@@ -324,7 +325,7 @@ fn section(
          pendulum's connector Jacobian is taken by finite differences \
          (`newton.numericalDifferentiation.forODE2Connectors = True`).",
         our_settings(compared),
-        compared.iter().map(|(_, _, p)| p.ours.summary.lu_fallbacks).sum::<usize>(),
+        compared.iter().map(|(_, _, p)| p.ours.summary.lblt_fallbacks + p.ours.summary.lu_fallbacks).sum::<usize>(),
     ));
     md.blank();
     md.line(

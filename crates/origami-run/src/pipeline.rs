@@ -95,6 +95,7 @@ struct Totals {
     rejected: usize,
     newton_iterations: usize,
     factorizations: usize,
+    lblt_fallbacks: usize,
     lu_fallbacks: usize,
     full_newton_fallbacks: usize,
     factorize: Option<Duration>,
@@ -206,6 +207,7 @@ fn run_static(st: &mut Stepper<'_>, sys: &mut Timed<'_>, settings: &IntegratorSe
         });
         st.totals.factorizations = solver.linear_solver().factorizations();
         st.totals.lu_fallbacks = solver.linear_solver().counts().lu_fallbacks;
+        st.totals.lblt_fallbacks = solver.linear_solver().counts().lblt_fallbacks;
         r
     });
     match r {
@@ -349,6 +351,7 @@ fn run_dynamic(
     t.newton_iterations = c.newton_iterations;
     t.factorizations = c.factorizations;
     t.lu_fallbacks = c.lu_fallbacks;
+    t.lblt_fallbacks = c.lblt_fallbacks;
     t.full_newton_fallbacks = c.full_newton_fallbacks;
     t.factorize = Some(c.timing.factorize);
     t.solve = Some(c.timing.solve);
@@ -404,6 +407,7 @@ fn summarize(
         newton_iterations: totals.newton_iterations,
         evaluations,
         factorizations: totals.factorizations,
+        lblt_fallbacks: totals.lblt_fallbacks,
         lu_fallbacks: totals.lu_fallbacks,
         full_newton_fallbacks: totals.full_newton_fallbacks,
         wall_time_s: WallTimes {

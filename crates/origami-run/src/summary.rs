@@ -78,7 +78,13 @@ pub struct RunSummary {
     pub evaluations: usize,
     /// Numeric factorizations.
     pub factorizations: usize,
-    /// Factorizations redone as LU (the iteration matrix was not positive definite).
+    /// Factorizations redone as Bunch–Kaufman LBLᵀ (the symmetric part of the iteration matrix
+    /// was not positive definite).
+    #[serde(default)]
+    pub lblt_fallbacks: usize,
+    /// Factorizations redone as LU (the iteration matrix was far from symmetric, or its LBLᵀ met
+    /// a zero pivot; before `lblt_fallbacks` existed: every matrix that was not positive
+    /// definite).
     #[serde(default)]
     pub lu_fallbacks: usize,
     /// Step attempts on which modified Newton stalled and full Newton took over.

@@ -1,4 +1,6 @@
-//! Sparse Cholesky (LLᵀ) of the symmetrised iteration matrix, over faer's supernodal solver.
+//! Sparse Cholesky (LLᵀ) of the symmetrised iteration matrix, over faer's supernodal solver, and
+//! on the same symbolic analysis the intranodal Bunch–Kaufman LBLᵀ for a symmetric part that is
+//! not positive definite.
 //!
 //! The dynamic iteration matrix `S = m·M + d·C + K` is symmetric up to the TSDA rate-stiffness
 //! term (the damper moment's dependence on the node frames) and positive definite at the step
@@ -16,10 +18,11 @@
 //! the caller ([`crate::linear::IterationSolver`]) can fall back to LU for that factorization.
 
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
+use faer::linalg::cholesky::lblt::factor::LbltParams;
 use faer::linalg::cholesky::llt::factor::{LltParams, LltRegularization};
 use faer::perm::PermRef;
 use faer::sparse::linalg::cholesky::{
-    factorize_symbolic_cholesky, CholeskySymbolicParams, LltRef, SymbolicCholesky, SymmetricOrdering,
+    factorize_symbolic_cholesky, CholeskySymbolicParams, IntranodeLbltRef, LltRef, SymbolicCholesky, SymmetricOrdering,
 };
 use faer::sparse::linalg::SupernodalThreshold;
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
@@ -40,14 +43,31 @@ pub struct SparseCholesky {
     lower_values: Vec<f64>,
     symbolic: SymbolicCholesky<usize>,
     factor: Vec<f64>,
+    /// LBLᵀ only: the sub-diagonal of the 2×2 pivot blocks and the pivoting permutation.
+    subdiag: Vec<f64>,
+    pivot_forward: Vec<usize>,
+    pivot_inverse: Vec<usize>,
+    /// Right-hand side of the LBLᵀ's probe solve.
+    probe: Vec<f64>,
     scratch: MemBuffer,
-    factored: bool,
+    held: Held,
     /// Threads of the numeric factorization (the solve stays sequential: it is memory bound).
     par: Par,
     /// Relative skew part of the last matrix factorized.
     last_skew: f64,
     /// The cost of each ordering analysed, the one used first.
     costs: Vec<OrderingCost>,
+}
+
+/// Which factor [`SparseCholesky`] holds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Held {
+    /// None (never factorized, invalidated, or the last factorization failed).
+    None,
+    /// LLᵀ of the symmetric part.
+    Llt,
+    /// Intranodal Bunch–Kaufman LBLᵀ of the symmetric part.
+    Lblt,
 }
 
 /// A fill-reducing ordering of [`SparseCholesky`].
@@ -132,7 +152,7 @@ impl std::fmt::Debug for SparseCholesky {
             .field("dof", &self.n)
             .field("lower_nnz", &self.lower_row_idx.len())
             .field("factor_nnz", &self.factor.len())
-            .field("factored", &self.factored)
+            .field("held", &self.held)
             .finish_non_exhaustive()
     }
 }
@@ -200,10 +220,11 @@ impl SparseCholesky {
         let (symbolic, costs) = symbolic_analysis(sym, pattern, ordering)?;
         let parallel = parallel.unwrap_or(symbolic.len_val() >= PARALLEL_FACTOR_NNZ);
         let par = if parallel { Par::rayon(0) } else { Par::Seq };
-        let req = StackReq::or(
+        let req = StackReq::any_of(&[
             symbolic.factorize_numeric_llt_scratch::<f64>(par, Spec::<LltParams, f64>::default()),
+            symbolic.factorize_numeric_intranode_lblt_scratch::<f64>(par, Spec::<LbltParams, f64>::default()),
             symbolic.solve_in_place_scratch::<f64>(1, Par::Seq),
-        );
+        ]);
         let scratch = MemBuffer::try_new(req)
             .map_err(|_| SolverError::Factorization("out of memory for Cholesky scratch".into()))?;
         let factor = vec![0.0; symbolic.len_val()];
@@ -216,8 +237,12 @@ impl SparseCholesky {
             lower_values,
             symbolic,
             factor,
+            subdiag: vec![0.0; dof],
+            pivot_forward: (0..dof).collect(),
+            pivot_inverse: (0..dof).collect(),
+            probe: vec![0.0; dof],
             scratch,
-            factored: false,
+            held: Held::None,
             par,
             last_skew: 0.0,
             costs,
@@ -256,12 +281,17 @@ impl SparseCholesky {
 
     /// Whether a valid factorization is held.
     pub fn is_factored(&self) -> bool {
-        self.factored
+        self.held != Held::None
+    }
+
+    /// Which factor is held.
+    pub fn held(&self) -> Held {
+        self.held
     }
 
     /// Drops the current factorization.
     pub fn invalidate(&mut self) {
-        self.factored = false;
+        self.held = Held::None;
     }
 
     /// [`relative_skew`](Self::relative_skew) of the matrix last given to
@@ -296,7 +326,7 @@ impl SparseCholesky {
     /// of `values` and returns its relative skew (also [`last_relative_skew`](Self::last_relative_skew)),
     /// so a caller can decline the numeric factorization of a matrix that is far from symmetric.
     pub fn symmetrize(&mut self, values: &[f64]) -> f64 {
-        self.factored = false;
+        self.held = Held::None;
         let (mut skew, mut size) = (0.0f64, 0.0f64);
         for (out, &[k, kt]) in self.lower_values.iter_mut().zip(&self.lower_source) {
             *out = if k == kt { values[k] } else { 0.5 * (values[k] + values[kt]) };
@@ -324,24 +354,76 @@ impl SparseCholesky {
         );
         match result {
             Ok(_) => {
-                self.factored = true;
+                self.held = Held::Llt;
                 Ok(())
             }
             Err(e) => Err(SolverError::NotPositiveDefinite(format!("{e:?}"))),
         }
     }
 
-    /// Solves `½(S + Sᵀ) x = rhs` in place with the held factorization.
-    pub fn solve_in_place(&mut self, rhs: &mut [f64]) -> Result<(), SolverError> {
-        if !self.factored {
-            return Err(SolverError::Factorization("solve requested without a valid factorization".into()));
+    /// The numeric intranodal Bunch–Kaufman LBLᵀ of the matrix stored by the last
+    /// [`symmetrize`](Self::symmetrize), on the same symbolic analysis as the LLᵀ (pivoting within
+    /// supernodes only, so the fill stays that of the ordering). For a symmetric part that is not
+    /// positive definite — statics past a limit point, a compressed facet's buckling modes, a
+    /// snap-through — at about the cost of the LLᵀ plus one solve. Allocates nothing. A factor
+    /// with a zero or non-finite pivot (found by a probe solve) gives
+    /// [`SolverError::SingularMatrix`]; the caller then tries LU, whose pivoting is not confined
+    /// to supernodes.
+    pub fn factorize_symmetrized_lblt(&mut self) -> Result<(), SolverError> {
+        self.held = Held::None;
+        let sym = SymbolicSparseColMatRef::new_checked(self.n, self.n, &self.lower_col_ptr, None, &self.lower_row_idx);
+        let a = SparseColMatRef::new(sym, &self.lower_values);
+        let stack = MemStack::new(&mut self.scratch);
+        self.symbolic.factorize_numeric_intranode_lblt(
+            &mut self.factor,
+            &mut self.subdiag,
+            &mut self.pivot_forward,
+            &mut self.pivot_inverse,
+            a,
+            Side::Lower,
+            self.par,
+            stack,
+            Spec::default(),
+        );
+        if !self.factor.iter().chain(&self.subdiag).all(|v| v.is_finite()) {
+            return Err(SolverError::SingularMatrix);
         }
+        // A zero pivot leaves the factor finite and shows only in a solve: one probe solve.
+        self.held = Held::Lblt;
+        let mut probe = std::mem::take(&mut self.probe);
+        probe.fill(1.0);
+        let result = self.solve_in_place(&mut probe);
+        self.probe = probe;
+        if result.is_err() {
+            self.held = Held::None;
+        }
+        result
+    }
+
+    /// Solves `½(S + Sᵀ) x = rhs` in place with the held factorization (LLᵀ or LBLᵀ).
+    pub fn solve_in_place(&mut self, rhs: &mut [f64]) -> Result<(), SolverError> {
         if rhs.len() != self.n {
             return Err(SolverError::DimensionMismatch { what: "right-hand side", expected: self.n, got: rhs.len() });
         }
-        let llt = LltRef::new(&self.symbolic, &self.factor);
         let x = MatMut::from_column_major_slice_mut(rhs, self.n, 1);
-        llt.solve_in_place_with_conj(Conj::No, x, Par::Seq, MemStack::new(&mut self.scratch));
+        let stack = MemStack::new(&mut self.scratch);
+        match self.held {
+            Held::None => {
+                return Err(SolverError::Factorization("solve requested without a valid factorization".into()))
+            }
+            Held::Llt => {
+                LltRef::new(&self.symbolic, &self.factor).solve_in_place_with_conj(Conj::No, x, Par::Seq, stack)
+            }
+            Held::Lblt => {
+                let perm = PermRef::new_checked(&self.pivot_forward, &self.pivot_inverse, self.n);
+                IntranodeLbltRef::new(&self.symbolic, &self.factor, &self.subdiag, perm).solve_in_place_with_conj(
+                    Conj::No,
+                    x,
+                    Par::Seq,
+                    stack,
+                )
+            }
+        }
         if rhs.iter().all(|v| v.is_finite()) {
             Ok(())
         } else {

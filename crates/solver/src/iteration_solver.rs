@@ -1,13 +1,15 @@
-//! The linear solver of the Newton iterations: Cholesky first, LU where the matrix is not
-//! positive definite.
+//! The linear solver of the Newton iterations: Cholesky first, Bunch–Kaufman LBLᵀ where the
+//! symmetric part is not positive definite, LU where the matrix is far from symmetric.
 //!
 //! [`IterationSolver`] factorizes the iteration matrix with the method of
 //! [`FactorizationMethod`]. With [`FactorizationMethod::Cholesky`] (the default) each numeric
 //! factorization is tried as a supernodal LLᵀ of the symmetric part ([`SparseCholesky`]); when a
 //! pivot is not positive — statics past a limit point, a snap-through, a large step that lets
-//! geometric softening win — that factorization is redone as a sparse LU of the full matrix
-//! (built on first need, then reused), and the fallback is counted ([`SolverCounts`]) so
-//! `summary.json` can report it. A matrix whose skew part is larger than [`SKEW_LIMIT`] of its
+//! geometric softening win, a compressed facet's buckling modes — that factorization is redone
+//! as an intranodal Bunch–Kaufman LBLᵀ on the same symbolic analysis (about the cost of the
+//! LLᵀ), and where that meets a zero pivot as a sparse LU of the full matrix (built on first
+//! need, then reused). Each fallback is counted ([`SolverCounts`]) so `summary.json` can report
+//! it. A matrix whose skew part is larger than [`SKEW_LIMIT`] of its
 //! largest entry (regularised friction, follower loads) is redone as LU too: Newton with the
 //! symmetric part of such a matrix converges only linearly. The rate stiffness of crease
 //! dampers (a relative skew of ~1e-12) stays on the Cholesky path. The next factorization tries
@@ -38,6 +40,8 @@ pub enum FactorizationMethod {
 pub enum FactorPath {
     /// The Cholesky factor of the symmetric part.
     Cholesky,
+    /// The Bunch–Kaufman LBLᵀ factor of the symmetric part (it was not positive definite).
+    Lblt,
     /// The LU factors of the full matrix.
     Lu,
 }
@@ -49,7 +53,10 @@ pub struct SolverCounts {
     pub factorizations: usize,
     /// Successful Cholesky factorizations.
     pub cholesky: usize,
-    /// Factorizations redone as LU because the matrix was not positive definite.
+    /// Factorizations redone as LBLᵀ of the symmetric part because it was not positive definite.
+    pub lblt_fallbacks: usize,
+    /// Factorizations redone as LU of the full matrix: far from symmetric, or an LBLᵀ with a
+    /// zero pivot.
     pub lu_fallbacks: usize,
     /// Solves performed (including those of the condition estimate).
     pub solves: usize,
@@ -169,19 +176,25 @@ impl IterationSolver {
             let skew = ch.symmetrize(values);
             self.max_skew = self.max_skew.max(skew);
             // A matrix far from symmetric goes to LU without a numeric Cholesky it would not use.
-            if skew > SKEW_LIMIT {
-                self.counts.lu_fallbacks += 1;
-            } else {
+            if skew <= SKEW_LIMIT {
                 match ch.factorize_symmetrized() {
                     Ok(()) => {
                         self.counts.cholesky += 1;
                         self.path = Some(FactorPath::Cholesky);
                         return Ok(());
                     }
-                    Err(SolverError::NotPositiveDefinite(_)) => self.counts.lu_fallbacks += 1,
+                    Err(SolverError::NotPositiveDefinite(_)) => {}
                     Err(e) => return Err(e),
                 }
+                // Symmetric but indefinite: Bunch–Kaufman on the same analysis, LU if it
+                // meets a zero pivot.
+                self.counts.lblt_fallbacks += 1;
+                if ch.factorize_symmetrized_lblt().is_ok() {
+                    self.path = Some(FactorPath::Lblt);
+                    return Ok(());
+                }
             }
+            self.counts.lu_fallbacks += 1;
         }
         let lu = match self.lu.as_mut() {
             Some(lu) => lu,
@@ -203,7 +216,7 @@ impl IterationSolver {
 
     fn solve_with(&mut self, rhs: &mut [f64], transpose: bool) -> Result<(), SolverError> {
         let result = match (self.path, self.cholesky.as_mut(), self.lu.as_mut()) {
-            (Some(FactorPath::Cholesky), Some(ch), _) => ch.solve_in_place(rhs),
+            (Some(FactorPath::Cholesky | FactorPath::Lblt), Some(ch), _) => ch.solve_in_place(rhs),
             (Some(FactorPath::Lu), _, Some(lu)) if transpose => lu.solve_transpose_in_place(rhs),
             (Some(FactorPath::Lu), _, Some(lu)) => lu.solve_in_place(rhs),
             _ => Err(SolverError::Factorization("solve requested without a valid factorization".into())),
@@ -262,20 +275,81 @@ mod tests {
     fn positive_definite_takes_cholesky() {
         let (solver, x, x_true) = solve(FactorizationMethod::Cholesky, 5.0, 0.0);
         assert_eq!(solver.path(), Some(FactorPath::Cholesky));
-        assert_eq!(solver.counts(), SolverCounts { factorizations: 1, cholesky: 1, lu_fallbacks: 0, solves: 1 });
+        assert_eq!(
+            solver.counts(),
+            SolverCounts { factorizations: 1, cholesky: 1, lblt_fallbacks: 0, lu_fallbacks: 0, solves: 1 }
+        );
         for i in 0..3 {
             approx::assert_abs_diff_eq!(x[i], x_true[i], epsilon = 1e-14);
         }
     }
 
     #[test]
-    fn symmetric_indefinite_falls_back_to_lu() {
+    fn symmetric_indefinite_falls_back_to_lblt() {
         // s = −3: the leading 2×2 block has determinant −13 < 0.
         let (solver, x, x_true) = solve(FactorizationMethod::Cholesky, -3.0, 0.0);
-        assert_eq!(solver.path(), Some(FactorPath::Lu));
-        assert_eq!(solver.counts().lu_fallbacks, 1);
+        assert_eq!(solver.path(), Some(FactorPath::Lblt));
+        assert_eq!((solver.counts().lblt_fallbacks, solver.counts().lu_fallbacks), (1, 0));
         for i in 0..3 {
             approx::assert_abs_diff_eq!(x[i], x_true[i], epsilon = 1e-13);
+        }
+    }
+
+    /// A symmetric matrix whose LBLᵀ meets a zero pivot goes on to LU (both fallbacks counted);
+    /// a singular one fails there too.
+    #[test]
+    fn singular_symmetric_tries_lblt_then_lu_and_fails() {
+        let (cp, ri) = (vec![0, 2, 4], vec![0, 1, 0, 1]);
+        let mut solver = IterationSolver::new(
+            2,
+            Pattern { col_ptr: &cp, row_idx: &ri },
+            FactorizationMethod::Cholesky,
+            FactorizationKind::Auto,
+        )
+        .unwrap();
+        // LBLᵀ's probe solve finds the zero pivot; LU takes over, and its solve reports the
+        // singular matrix.
+        let _ = solver.factorize(&[1.0, 1.0, 1.0, 1.0]);
+        assert_eq!((solver.counts().lblt_fallbacks, solver.counts().lu_fallbacks), (1, 1));
+        assert_eq!(solver.path(), Some(FactorPath::Lu));
+        let mut x = vec![1.0, 2.0];
+        assert!(matches!(solver.solve_in_place(&mut x), Err(SolverError::SingularMatrix)));
+    }
+
+    /// A larger symmetric indefinite matrix (a 1-D Laplacian shifted into the middle of its
+    /// spectrum, pivots of both signs): LBLᵀ solves it to rounding.
+    #[test]
+    fn shifted_laplacian_is_solved_by_lblt() {
+        let n: usize = 60;
+        let (mut cp, mut ri, mut v) = (vec![0], vec![], vec![]);
+        for j in 0..n {
+            for i in j.saturating_sub(1)..(j + 2).min(n) {
+                ri.push(i);
+                v.push(if i == j { 2.0 - 1.5 } else { -1.0 });
+            }
+            cp.push(ri.len());
+        }
+        let mut solver = IterationSolver::new(
+            n,
+            Pattern { col_ptr: &cp, row_idx: &ri },
+            FactorizationMethod::Cholesky,
+            FactorizationKind::Auto,
+        )
+        .unwrap();
+        solver.factorize(&v).unwrap();
+        assert_eq!(solver.path(), Some(FactorPath::Lblt));
+        let x_true: Vec<f64> = (0..n).map(|i| (0.3 * i as f64).sin()).collect();
+        let mut b = vec![0.0; n];
+        for j in 0..n {
+            for k in cp[j]..cp[j + 1] {
+                b[ri[k]] += v[k] * x_true[j];
+            }
+        }
+        solver.solve_in_place(&mut b).unwrap();
+        // Eigenvalues 0.5 − 2cos(kπ/61): from −1.5 to 2.5, smallest modulus ≈ 0.04, so the
+        // condition number is ≈ 60 and 1e-11 is a thousand times the expected error.
+        for (x, t) in b.iter().zip(&x_true) {
+            approx::assert_abs_diff_eq!(*x, *t, epsilon = 1e-11);
         }
     }
 
@@ -326,7 +400,7 @@ mod tests {
     fn condition_estimate_on_both_paths() {
         let cp = [0, 1, 2, 3];
         let ri = [0, 1, 2];
-        for (values, path) in [([1e3, 1.0, 1e-3], FactorPath::Cholesky), ([1e3, -1.0, 1e-3], FactorPath::Lu)] {
+        for (values, path) in [([1e3, 1.0, 1e-3], FactorPath::Cholesky), ([1e3, -1.0, 1e-3], FactorPath::Lblt)] {
             let mut s = IterationSolver::new(
                 3,
                 Pattern { col_ptr: &cp, row_idx: &ri },

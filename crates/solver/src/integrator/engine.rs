@@ -413,7 +413,8 @@ impl<S: ImplicitScheme> Integrator for ImplicitIntegrator<S> {
     }
 
     fn counters(&self) -> Counters {
-        Counters { lu_fallbacks: self.lu.counts().lu_fallbacks, ..self.counters }
+        let counts = self.lu.counts();
+        Counters { lu_fallbacks: counts.lu_fallbacks, lblt_fallbacks: counts.lblt_fallbacks, ..self.counters }
     }
 
     fn revert(&mut self) -> bool {

@@ -106,8 +106,11 @@ pub struct Counters {
     /// Step attempts on which modified Newton stalled (iteration limit or divergence) and full
     /// Newton was tried instead.
     pub full_newton_fallbacks: usize,
-    /// Factorizations of the iteration matrix redone as LU because it was not positive definite
-    /// ([`IterationSolver`]).
+    /// Factorizations of the iteration matrix redone as Bunch–Kaufman LBLᵀ because its symmetric
+    /// part was not positive definite ([`IterationSolver`]).
+    pub lblt_fallbacks: usize,
+    /// Factorizations of the iteration matrix redone as LU: far from symmetric, or an LBLᵀ with a
+    /// zero pivot ([`IterationSolver`]).
     pub lu_fallbacks: usize,
     /// Time split.
     pub timing: Timing,
