@@ -14,7 +14,9 @@
 //!   point forces;
 //! * [`System`]: free-DOF numbering, the CSC pattern and scatter maps computed **once**, the constant
 //!   mass matrix, and the parallel (rayon) evaluation of the generalized force `Q(q, q̇, t)` and the
-//!   tangents `K = −∂Q/∂q`, `C = −∂Q/∂q̇`; energy split, material-point positions, fold angles.
+//!   tangents `K = −∂Q/∂q`, `C = −∂Q/∂q̇`; energy split, material-point positions, fold angles;
+//!   and the elements as the groups by which modified Newton corotates its held factorization
+//!   ([`System::corotation`], `solver::corotation`).
 //!
 //! ## The DOF scheme (design note §6)
 //!

@@ -18,7 +18,7 @@
 //!
 //! A system describes its parts with a [`Corotation`] ([`crate::SecondOrderSystem::corotation`]):
 //! for each group the 3-vectors whose values define its frame `E` (each with a 2-D weight, e.g.
-//! the flat-pattern direction of a facet gradient), and for every rotated 3-vector the groups it
+//! which of an element's two gradient directions it is), and for every rotated 3-vector the groups it
 //! belongs to (a vector shared by two groups, as a crease node's position, turns with the
 //! orthonormalised mean of their rotations).
 
@@ -36,7 +36,8 @@ pub struct Corotation {
 
 impl Corotation {
     /// Every index in range: DOF below `dof`, groups below [`groups`](Self::groups), each
-    /// rotated vector in at least one group and with three distinct DOF.
+    /// rotated vector in at least one group and with three distinct DOF, and no DOF in two
+    /// rotated vectors (`T` must be orthogonal).
     pub fn validate(&self, dof: usize) -> Result<(), crate::SolverError> {
         let bad = |what: String| Err(crate::SolverError::InvalidPattern(format!("corotation: {what}")));
         for (i, (g, d, w)) in self.frame.iter().enumerate() {
@@ -49,6 +50,14 @@ impl Corotation {
             if groups.is_empty() || groups.iter().any(|&g| g >= self.groups) || d.iter().any(|&k| k >= dof) || !distinct
             {
                 return bad(format!("vector {i} (DOF {d:?}, groups {groups:?}) is out of range"));
+            }
+        }
+        let mut seen = vec![false; dof];
+        for (i, (d, _)) in self.vectors.iter().enumerate() {
+            for &k in d {
+                if std::mem::replace(&mut seen[k], true) {
+                    return bad(format!("DOF {k} of vector {i} is already in another rotated vector"));
+                }
             }
         }
         Ok(())
@@ -339,5 +348,21 @@ mod tests {
                 assert_relative_eq!(state.vector_rotation[4][c][k], r[c][k], epsilon = 1e-14);
             }
         }
+    }
+
+    /// A map that would rotate a DOF twice, point outside the system or name no group is refused.
+    #[test]
+    fn invalid_maps_are_refused() {
+        assert!(two_groups().validate(15).is_ok());
+        assert!(two_groups().validate(14).is_err());
+        let mut twice = two_groups();
+        twice.vectors.push(([0, 1, 2], vec![0]));
+        assert!(twice.validate(15).is_err());
+        let mut orphan = two_groups();
+        orphan.vectors[4].1.clear();
+        assert!(orphan.validate(15).is_err());
+        let mut group = two_groups();
+        group.frame[0].0 = 2;
+        assert!(group.validate(15).is_err());
     }
 }

@@ -5,7 +5,8 @@
 //! and connector's term-by-term map onto it ([`crate::local_map`]), the CSC pattern and the maps'
 //! scatter positions in it (`pattern`), the constant mass and gravity weights (`constant`). After
 //! that a [`Workspace`] evaluates `Q`, `K`, `C` and the potential without allocating (`evaluate`),
-//! the energy split (`energy`) and what a state means in model terms (`queries`).
+//! the energy split (`energy`), what a state means in model terms (`queries`) and the elements
+//! as corotation groups of the solver (`corotation`).
 
 mod constant;
 mod corotation;

@@ -418,6 +418,8 @@ impl<S: ImplicitScheme> ImplicitIntegrator<S> {
             return false;
         }
         self.factor_h = Some(h);
+        // Anchored at the trial positions, not at the scheme's evaluation point: for
+        // generalized-α the two differ by α_f of a step's motion, at both ends of a rotation.
         if let Some(c) = self.corotation.as_mut() {
             c.anchor(&self.trial.q);
         }
