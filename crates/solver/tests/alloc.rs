@@ -48,7 +48,7 @@ fn allocs() -> usize {
 }
 
 fn system() -> Chain {
-    let n = 40;
+    let n = 39;
     let mut c = Chain::new(&vec![1.0; n], &vec![50.0; n]).with_mass_coupling(0.1);
     c.k3 = vec![300.0; n];
     c.c = vec![0.05; n];
@@ -110,4 +110,48 @@ fn newton_loop_does_not_allocate() {
         let mut int = Newmark::energy_conserving(&sys, opts).unwrap();
         check(&mut int, &mut sys, &format!("{strategy:?} energy-conserving Newmark"));
     }
+}
+
+/// The corotated held solve (`solver::corotation`) allocates nothing either: the chain's 39 DOF
+/// as 13 "vectors" in two groups, framed by their first four, the middle one shared.
+#[test]
+fn corotated_newton_loop_does_not_allocate() {
+    use solver::corotation::Corotation;
+    let triple = |v: usize| [3 * v, 3 * v + 1, 3 * v + 2];
+    let corotation = Corotation {
+        groups: 2,
+        frame: vec![
+            (0, triple(0), [1.0, 0.0]),
+            (0, triple(1), [0.0, 1.0]),
+            (1, triple(7), [1.0, 0.0]),
+            (1, triple(8), [0.0, 1.0]),
+        ],
+        vectors: (0..13)
+            .map(|v| {
+                (
+                    triple(v),
+                    if v < 6 {
+                        vec![0]
+                    } else if v == 6 {
+                        vec![0, 1]
+                    } else {
+                        vec![1]
+                    },
+                )
+            })
+            .collect(),
+    };
+    let opts = NewtonOptions { strategy: NewtonStrategy::MODIFIED, ..Default::default() };
+    let mut sys = system();
+    sys.corotation = Some(corotation);
+    let mut int = GeneralizedAlpha::new(&sys, 0.8, GeneralizedAlphaForm::ArnoldBruls, opts).unwrap();
+    check(&mut int, &mut sys, "corotated modified Newton");
+    // Held solves took place (the corotated path ran), not only fresh factorizations.
+    let c = int.counters();
+    assert!(
+        c.factorizations < c.newton_iterations,
+        "{} factorizations, {} iterations",
+        c.factorizations,
+        c.newton_iterations
+    );
 }

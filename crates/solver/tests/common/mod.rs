@@ -32,6 +32,9 @@ pub struct Chain {
     pub nan_above: Option<f64>,
     pub evaluations: usize,
     pub tangent_evaluations: usize,
+    /// Corotation groups handed to the solver (`None`: none), e.g. to exercise the corotated
+    /// solve in the allocation test (a chain is not objective: the rotation means nothing).
+    pub corotation: Option<solver::corotation::Corotation>,
 }
 
 impl Chain {
@@ -60,6 +63,7 @@ impl Chain {
             nan_above: None,
             evaluations: 0,
             tangent_evaluations: 0,
+            corotation: None,
         };
         for j in 0..n {
             let p = s.pos(j, j);
@@ -203,6 +207,9 @@ impl SecondOrderSystem for Chain {
             }
         }
         Ok(Some(v))
+    }
+    fn corotation(&self) -> Option<solver::corotation::Corotation> {
+        self.corotation.clone()
     }
     fn describe_dof(&self, dof: usize) -> String {
         format!("mass {dof} displacement")
