@@ -237,6 +237,23 @@ mod tests {
         [0, 1, 2].map(|row| r[0][row] * v[0] + r[1][row] * v[1] + r[2][row] * v[2])
     }
 
+    /// `q0` with each listed vector `v` turned by its rotation.
+    fn turned(q0: &[f64], turns: &[(usize, &Mat3)]) -> Vec<f64> {
+        let mut q = q0.to_vec();
+        for (v, r) in turns {
+            q[3 * v..3 * v + 3].copy_from_slice(&times(r, &q0[3 * v..3 * v + 3]));
+        }
+        q
+    }
+
+    fn assert_rotation_eq(a: &Mat3, b: &Mat3) {
+        for (ca, cb) in a.iter().zip(b) {
+            for (x, y) in ca.iter().zip(cb) {
+                assert_relative_eq!(x, y, epsilon = 1e-14);
+            }
+        }
+    }
+
     /// Two groups of two gradient-like vectors each, and a shared vector; DOF 0..15.
     fn two_groups() -> Corotation {
         Corotation {
@@ -262,20 +279,12 @@ mod tests {
     fn rigid_rotation_of_a_group_is_recovered_exactly() {
         let q0: Vec<f64> = vec![1.1, 0.1, 0.0, -0.2, 0.9, 0.05, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.3, -0.4, 0.5];
         let r = rotation([0.0, 0.6, 0.8], 0.7);
-        let mut q = q0.clone();
-        for v in 0..5 {
-            let x = times(&r, &q0[3 * v..3 * v + 3]);
-            q[3 * v..3 * v + 3].copy_from_slice(&x);
-        }
+        let q = turned(&q0, &[(0, &r), (1, &r), (2, &r), (3, &r), (4, &r)]);
         let mut state = Corotator::new(two_groups());
         state.anchor(&q0);
         state.update(&q);
         for g in 0..2 {
-            for c in 0..3 {
-                for k in 0..3 {
-                    assert_relative_eq!(state.rotation[g].unwrap()[c][k], r[c][k], epsilon = 1e-14);
-                }
-            }
+            assert_rotation_eq(&state.rotation[g].unwrap(), &r);
         }
         // Both groups turned alike: the shared vector turns with them.
         let mut x = q0.clone();
@@ -296,20 +305,11 @@ mod tests {
     fn a_shared_vector_turns_with_the_mean_of_its_groups() {
         let q0: Vec<f64> = vec![1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0, 0.0];
         let (ra, rb) = (rotation([1.0, 0.0, 0.0], 0.2), rotation([1.0, 0.0, 0.0], 0.8));
-        let mut q = q0.clone();
-        for (v, r) in [(0, &ra), (1, &ra), (2, &rb), (3, &rb)] {
-            let x = times(r, &q0[3 * v..3 * v + 3]);
-            q[3 * v..3 * v + 3].copy_from_slice(&x);
-        }
+        let q = turned(&q0, &[(0, &ra), (1, &ra), (2, &rb), (3, &rb)]);
         let mut state = Corotator::new(two_groups());
         state.anchor(&q0);
         state.update(&q);
-        let mean = rotation([1.0, 0.0, 0.0], 0.5);
-        for c in 0..3 {
-            for k in 0..3 {
-                assert_relative_eq!(state.vector_rotation[4][c][k], mean[c][k], epsilon = 1e-14);
-            }
-        }
+        assert_rotation_eq(&state.vector_rotation[4], &rotation([1.0, 0.0, 0.0], 0.5));
     }
 
     /// A degenerate frame (a group whose sources vanish) does not count: alone, its vectors
@@ -333,21 +333,13 @@ mod tests {
         let mut q0 = vec![0.0; 15];
         q0[..6].copy_from_slice(&[1.0, 0.0, 0.0, 0.0, 1.0, 0.0]);
         let r = rotation([0.0, 0.0, 1.0], 0.3);
-        let mut q = q0.clone();
-        for v in 0..2 {
-            let x = times(&r, &q0[3 * v..3 * v + 3]);
-            q[3 * v..3 * v + 3].copy_from_slice(&x);
-        }
+        let q = turned(&q0, &[(0, &r), (1, &r)]);
         let mut state = Corotator::new(two_groups());
         state.anchor(&q0);
         state.update(&q);
         assert_eq!(state.rotation[1], None);
         assert_eq!(state.vector_rotation[2], IDENTITY);
-        for c in 0..3 {
-            for k in 0..3 {
-                assert_relative_eq!(state.vector_rotation[4][c][k], r[c][k], epsilon = 1e-14);
-            }
-        }
+        assert_rotation_eq(&state.vector_rotation[4], &r);
     }
 
     /// A map that would rotate a DOF twice, point outside the system or name no group is refused.

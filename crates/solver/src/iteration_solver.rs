@@ -260,6 +260,17 @@ mod tests {
         y
     }
 
+    /// The default solver (Cholesky first) on a CSC pattern.
+    fn cholesky_first(cp: &[usize], ri: &[usize]) -> IterationSolver {
+        IterationSolver::new(
+            cp.len() - 1,
+            Pattern { col_ptr: cp, row_idx: ri },
+            FactorizationMethod::Cholesky,
+            FactorizationKind::Auto,
+        )
+        .unwrap()
+    }
+
     fn solve(method: FactorizationMethod, s: f64, skew: f64) -> (IterationSolver, [f64; 3], [f64; 3]) {
         let (cp, ri, v) = matrix(s, skew);
         let mut solver =
@@ -300,13 +311,7 @@ mod tests {
     #[test]
     fn singular_symmetric_tries_lblt_then_lu_and_fails() {
         let (cp, ri) = (vec![0, 2, 4], vec![0, 1, 0, 1]);
-        let mut solver = IterationSolver::new(
-            2,
-            Pattern { col_ptr: &cp, row_idx: &ri },
-            FactorizationMethod::Cholesky,
-            FactorizationKind::Auto,
-        )
-        .unwrap();
+        let mut solver = cholesky_first(&cp, &ri);
         // LBLᵀ's probe solve finds the zero pivot; LU takes over, and its solve reports the
         // singular matrix.
         let _ = solver.factorize(&[1.0, 1.0, 1.0, 1.0]);
@@ -329,13 +334,7 @@ mod tests {
             }
             cp.push(ri.len());
         }
-        let mut solver = IterationSolver::new(
-            n,
-            Pattern { col_ptr: &cp, row_idx: &ri },
-            FactorizationMethod::Cholesky,
-            FactorizationKind::Auto,
-        )
-        .unwrap();
+        let mut solver = cholesky_first(&cp, &ri);
         solver.factorize(&v).unwrap();
         assert_eq!(solver.path(), Some(FactorPath::Lblt));
         let x_true: Vec<f64> = (0..n).map(|i| (0.3 * i as f64).sin()).collect();
@@ -401,13 +400,7 @@ mod tests {
         let cp = [0, 1, 2, 3];
         let ri = [0, 1, 2];
         for (values, path) in [([1e3, 1.0, 1e-3], FactorPath::Cholesky), ([1e3, -1.0, 1e-3], FactorPath::Lblt)] {
-            let mut s = IterationSolver::new(
-                3,
-                Pattern { col_ptr: &cp, row_idx: &ri },
-                FactorizationMethod::Cholesky,
-                FactorizationKind::Auto,
-            )
-            .unwrap();
+            let mut s = cholesky_first(&cp, &ri);
             s.factorize(&values).unwrap();
             assert_eq!(s.path(), Some(path));
             approx::assert_relative_eq!(s.condition_estimate().unwrap(), 1e6, max_relative = 1e-12);
