@@ -85,7 +85,8 @@ pub fn run(args: &RunArgs) -> Result<String, CliError> {
     }
     let options = RunOptions { scene: args.scene.display().to_string(), out: dir.clone(), started };
     let mut progress = Progress::new(args.quiet);
-    let summary = origami_run::run(&built, &options, &mut progress).map_err(|e| CliError::Run(e.to_string()));
+    // On a rayon worker: the parallel assembly then costs fewer thread wake-ups (run_on_pool).
+    let summary = origami_run::run_on_pool(&built, &options, &mut progress).map_err(|e| CliError::Run(e.to_string()));
     progress.bar.finish_and_clear();
     let summary = summary?;
     let written = summary.write(&dir);

@@ -9,7 +9,9 @@
 //!   mean-value forms, or static load stepping) driven over the assembled system ([`Timed`], the
 //!   adapter to the solver's `SecondOrderSystem`), every rejected attempt logged with its reason,
 //!   residual and worst DOF ([`Counting`], [`Rejection`]), every accepted state handed to an
-//!   [`Observer`] (progress, stop requests) and to the [`Recorder`];
+//!   [`Observer`] (progress, stop requests) and to the [`Recorder`]; [`run_on_pool`] does the same
+//!   on a worker of a rayon pool, where the parallel assembly costs fewer thread wake-ups (the
+//!   CLI's way);
 //! * the recorder: probes.csv, energy.csv, binary VTU frames and series.pvd written on a writer
 //!   thread ([`files`] holds the formats);
 //! * energy accounting: damper and external power integrals ([`PowerIntegrals`]) and the balance
@@ -43,7 +45,7 @@ mod summary;
 pub use adapter::Timed;
 pub use energy::{BalanceMonitor, EnergyBalance, PowerIntegrals, ENERGY_GROWTH_WARNING};
 pub use error::{InvalidScene, Result, RunError};
-pub use pipeline::{integrator_for, run, Observer, RunOptions, StepEvent};
+pub use pipeline::{integrator_for, run, run_on_pool, Observer, RunOptions, StepEvent};
 pub use recorder::Recorder;
 pub use recording::{Recorded, Recording, ENERGY_HEADER, SELF_CONTACT_GAP_COLUMN};
 pub use rejections::{Counting, NewtonRejection, Rejection, RejectionLog, REJECTION_LOG_LIMIT};

@@ -132,6 +132,33 @@ impl Stepper<'_> {
     }
 }
 
+/// [`run`] on a worker thread of a rayon pool of its own (as many threads as rayon's default: the
+/// available cores, or `RAYON_NUM_THREADS`), the calling thread waiting for it.
+///
+/// The assembly evaluates the plates in parallel with rayon. Called from outside a pool, as
+/// [`run`] is by a program's main thread, every parallel evaluation is handed to the pool's
+/// threads while the caller sleeps until they finish, which costs thread wake-ups on each of the
+/// run's thousands of residuals. From a worker, the evaluation is a fork–join with the other
+/// workers, and the worker does its own share. The results are bitwise the same (the scatter is
+/// serial and in element order either way). On the README main job (375 DOF, 32 plates, 2 cores)
+/// this took the run from 6.98–7.70 s to 5.31–5.41 s, interleaved in one session; on the
+/// Miura-ori paper scene's first 0.15 s from 13.05–13.80 s to 11.62–12.10 s (docs/performance.md).
+///
+/// The observer is called on the worker, so it must be [`Send`]. Use [`run`] when it has to run
+/// on the calling thread (an interpreter's signal checks), and when the caller already runs on a
+/// rayon worker (a sweep's pool), where [`run`] does the same. If the pool cannot be created
+/// (no threads available), this is [`run`].
+pub fn run_on_pool(
+    built: &Arc<BuiltScene>,
+    options: &RunOptions,
+    observer: &mut (dyn Observer + Send),
+) -> Result<RunSummary> {
+    match rayon::ThreadPoolBuilder::new().build() {
+        Ok(pool) => pool.install(|| run(built, options, observer)),
+        Err(_) => run(built, options, observer),
+    }
+}
+
 /// Run a built scene: integrate it, stream probes.csv, energy.csv and frames into `options.out`,
 /// and return the summary (not yet written: [`RunSummary::write`]). A failed step is no error but
 /// a summary with [`RunStatus::Failed`]; errors are what keeps the run from starting (the output
