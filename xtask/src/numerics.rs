@@ -132,6 +132,20 @@ pub fn compare(ts: &[f64], ys: &[f64], tr: &[f64], yr: &[f64]) -> Difference {
     Difference { max_abs, rms_abs: if n > 0 { (sq / n as f64).sqrt() } else { f64::NAN }, range, samples: n }
 }
 
+/// The first of the history's sample times at which it differs from the reference (interpolated
+/// linearly) by more than `limit`; `None` if it never does.
+pub fn first_departure(ts: &[f64], ys: &[f64], tr: &[f64], yr: &[f64], limit: f64) -> Option<f64> {
+    let (&r0, &r1) = (tr.first()?, tr.last()?);
+    ts.iter()
+        .zip(ys)
+        .filter(|(t, _)| **t >= r0 - 1e-12 && **t <= r1 + 1e-12)
+        .find(|(t, y)| {
+            let d = (**y - interp(tr, yr, **t)).abs();
+            d.is_nan() || d > limit
+        })
+        .map(|(t, _)| *t)
+}
+
 /// Least-squares fit of log y = log c + p log x; returns (p, c). Needs ≥ 2 positive points.
 pub fn loglog_fit(xs: &[f64], ys: &[f64]) -> Option<(f64, f64)> {
     let pts: Vec<(f64, f64)> =
@@ -189,6 +203,20 @@ mod tests {
         assert!(worst < 1e-9, "RK4 step refinement changed the tip by {worst}");
         let range = b.iter().fold(0.0_f64, |m, y| m.max(y.abs()));
         assert!(range > 0.05 && range < 1.0, "the pendulum swings: {range}");
+    }
+
+    #[test]
+    fn first_departure_is_the_first_sample_beyond_the_limit() {
+        // The reference on a coarser grid, interpolated: y − r = 0, 0, 0.05, 0.2, 0.02 at t = 0…4.
+        let (tr, yr) = ([0.0, 2.0, 4.0], [0.0, 2.0, 4.0]);
+        let ts = [0.0, 1.0, 2.0, 3.0, 4.0];
+        let ys = [0.0, 1.0, 2.05, 3.2, 4.02];
+        assert_eq!(first_departure(&ts, &ys, &tr, &yr, 0.1), Some(3.0));
+        assert_eq!(first_departure(&ts, &ys, &tr, &yr, 0.01), Some(2.0));
+        assert_eq!(first_departure(&ts, &ys, &tr, &yr, 0.5), None);
+        // A non-finite sample departs; samples outside the reference's span are not compared.
+        assert_eq!(first_departure(&[1.0, 5.0], &[f64::NAN, 9.0], &tr, &yr, 0.5), Some(1.0));
+        assert_eq!(first_departure(&[5.0], &[9.0], &tr, &yr, 0.5), None);
     }
 
     #[test]

@@ -23,6 +23,9 @@ const RK4_STEP: f64 = 1e-5;
 const RIGID_LIMIT_PCT: f64 = 0.5;
 /// A quick result may move this far (max norm, % of the range) from its stored copy.
 const DRIFT_PCT: f64 = 0.1;
+/// A mesh study refines until two successive meshes agree this well (max norm over the whole
+/// span, % of the finer history's range; issue #11 item 9).
+const AGREE_PCT: f64 = 1.0;
 
 /// A mesh-convergence case.
 struct Case {
@@ -32,12 +35,14 @@ struct Case {
     figure: &'static str,
     mesh_key: &'static str,
     per_facet: bool,
+    /// Meshes of the full study, coarse to fine: run in turn until two successive ones agree
+    /// within [`AGREE_PCT`].
     meshes: Vec<[i64; 2]>,
     quick_meshes: Vec<[i64; 2]>,
     quick_ref: [i64; 2],
     quick_duration: f64,
-    /// Span of the full study when shorter than the scene's (run time).
-    full_duration: Option<f64>,
+    /// Time step of the full study when the scene's would dominate the mesh differences.
+    study_step: Option<f64>,
     snapshots: bool,
     view: View,
 }
@@ -51,11 +56,13 @@ fn cases() -> Vec<Case> {
             figure: "Fig. 2b",
             mesh_key: "pattern.elements",
             per_facet: false,
-            meshes: vec![[2, 2], [4, 4], [8, 8], [16, 16]],
+            meshes: vec![[2, 2], [4, 4], [8, 8], [16, 16], [32, 32]],
             quick_meshes: vec![[2, 2], [4, 4]],
             quick_ref: [8, 8],
             quick_duration: 0.1,
-            full_duration: None,
+            // Over 0.5 s the scene's 1 ms step moves the 8×8 history by 3.1 % of its range against
+            // 0.125 ms, 0.5 ms by 1.1 %, 0.25 ms by 0.61 % (tolerance 1e-6 against 1e-10: 0.026 %).
+            study_step: Some(0.25e-3),
             snapshots: false,
             view: View { azimuth: 30.0, elevation: 20.0, up: 2 },
         },
@@ -66,11 +73,12 @@ fn cases() -> Vec<Case> {
             figure: "Fig. 5c/5d",
             mesh_key: "pattern.elements_per_facet",
             per_facet: true,
-            meshes: vec![[2, 2], [4, 4], [8, 4]],
+            meshes: vec![[2, 2], [4, 4], [8, 4], [16, 8]],
             quick_meshes: vec![[2, 2]],
             quick_ref: [4, 4],
             quick_duration: 0.05,
-            full_duration: None,
+            // The scene's 0.1 ms moves the marker by 0.045 % of its range against 0.025 ms over 0.5 s.
+            study_step: None,
             snapshots: true,
             view: View { azimuth: 35.0, elevation: 15.0, up: 2 },
         },
@@ -81,11 +89,13 @@ fn cases() -> Vec<Case> {
             figure: "Fig. 6c/6d",
             mesh_key: "pattern.elements_per_facet",
             per_facet: true,
-            meshes: vec![[2, 2], [3, 3], [4, 4]],
+            meshes: vec![[2, 2], [3, 3], [4, 4], [6, 6]],
             quick_meshes: vec![[1, 1], [2, 2]],
             quick_ref: [3, 3],
             quick_duration: 0.02,
-            full_duration: Some(0.1),
+            // The scene's 0.1 ms and 0.25 ms give payload histories 1.4e-4 of the range apart
+            // (docs/performance.md).
+            study_step: None,
             snapshots: true,
             view: View { azimuth: 30.0, elevation: 25.0, up: 2 },
         },
@@ -271,14 +281,16 @@ fn mesh_case_full(runner: &mut Runner, case: &Case, md: &mut Md) -> Result<(), S
     let (base, src) = runner::base_scene(case.file)?;
     let probe = data::position_probe(&base).ok_or_else(|| format!("{}: no position probe", case.key))?;
     let axis = data::vertical_axis(&base);
-    let scene_dur = duration(&base);
-    let dur = case.full_duration.unwrap_or(scene_dur).min(scene_dur);
+    let dur = duration(&base);
     eprintln!("{}: meshes {:?}, {dur} s", case.title, case.meshes);
     let mut runs = Vec::new();
-    for (i, &m) in case.meshes.iter().enumerate() {
-        let mut s = variant(&base, &[(case.mesh_key, mesh_value(m)), ("integrator.duration", Value::Float(dur))]);
-        let finest = i + 1 == case.meshes.len();
-        if case.snapshots && finest {
+    for &m in &case.meshes {
+        let mut s = variant(&base, &[(case.mesh_key, mesh_value(m))]);
+        if let Some(h) = case.study_step {
+            data::set_key(&mut s, "integrator.time_step", Value::Float(h));
+        }
+        // The study may stop at any mesh, so every mesh of a case with snapshots keeps its frames.
+        if case.snapshots {
             data::set_key(&mut s, "output.vtk", Value::Boolean(true));
             data::set_key(&mut s, "output.frame_interval", Value::Float(dur / 40.0));
         } else {
@@ -287,9 +299,19 @@ fn mesh_case_full(runner: &mut Runner, case: &Case, md: &mut Md) -> Result<(), S
         let run = runner.run(&format!("{}-{}", case.key, col_name(m)), &s)?;
         let (t, y) = run.vertical(&probe, axis)?;
         runs.push(MeshRun { mesh: m, run, t, y });
+        if let [.., coarse, fine] = runs.as_slice() {
+            let d = compare(&coarse.t, &coarse.y, &fine.t, &fine.y);
+            eprintln!("  {} against {}: {:.3} % of the range", col_name(coarse.mesh), col_name(fine.mesh), d.max_pct());
+            if d.max_pct() <= AGREE_PCT {
+                break;
+            }
+        }
     }
     let finest = runs.last().ok_or("no runs")?;
     let diffs: Vec<Difference> = runs.iter().map(|r| compare(&r.t, &r.y, &finest.t, &finest.y)).collect();
+    // Each mesh against the next finer one (none for the finest).
+    let steps: Vec<Option<Difference>> =
+        (0..runs.len()).map(|i| runs.get(i + 1).map(|f| compare(&runs[i].t, &runs[i].y, &f.t, &f.y))).collect();
     let fig = figures_dir();
     let comp = ["x", "y", "z"][axis];
     let curves: Vec<(String, Vec<f64>, Vec<f64>)> = runs
@@ -332,20 +354,22 @@ fn mesh_case_full(runner: &mut Runner, case: &Case, md: &mut Md) -> Result<(), S
     }
     md.h2(&format!("{} (paper {})", case.title, case.figure));
     md.line(&format!(
-        "Scene `{src}`, `{}` varied; {dur} s simulated{}; probe `{probe}` ({comp} displacement). Differences are \
-         to the finest mesh ({}), on each mesh's own output times, in % of the finest history's range.",
+        "Scene `{src}`, `{}` varied; {dur} s simulated (the scene's whole span){}; probe `{probe}` ({comp} \
+         displacement). Differences are to the finest mesh ({}) and to the next finer one, on each mesh's own \
+         output times, in % of the finer history's range; the meshes are refined until two successive ones agree \
+         within {} over the whole span.",
         case.mesh_key,
-        if dur < scene_dur {
-            format!(" (the scene runs {scene_dur} s; shortened to bound the run time)")
-        } else {
-            String::new()
-        },
-        mesh_label(finest.mesh, case.per_facet)
+        case.study_step.map_or(String::new(), |h| format!(
+            " at a step of {} ms instead of the scene's, fine enough not to dominate the differences",
+            h * 1e3
+        )),
+        mesh_label(finest.mesh, case.per_facet),
+        fmt_pct(AGREE_PCT)
     ));
     md.blank();
     figure_list(md, &files);
     let mut rows = Vec::new();
-    for (r, d) in runs.iter().zip(&diffs) {
+    for ((r, d), next) in runs.iter().zip(&diffs).zip(&steps) {
         let s = &r.run.summary;
         rows.push(vec![
             mesh_label(r.mesh, case.per_facet),
@@ -357,6 +381,7 @@ fn mesh_case_full(runner: &mut Runner, case: &Case, md: &mut Md) -> Result<(), S
             fmt_s(r.run.wall_time() / s.final_time),
             if std::ptr::eq(r, finest) { "—".into() } else { fmt_pct(d.max_pct()) },
             if std::ptr::eq(r, finest) { "—".into() } else { fmt_pct(d.rms_pct()) },
+            next.as_ref().map_or("—".into(), |n| fmt_pct(n.max_pct())),
         ]);
     }
     md.table(
@@ -370,6 +395,7 @@ fn mesh_case_full(runner: &mut Runner, case: &Case, md: &mut Md) -> Result<(), S
             "wall / simulated s",
             "max Δ to finest",
             "RMS Δ to finest",
+            "max Δ to next finer",
         ],
         &rows,
     );
@@ -409,11 +435,64 @@ fn mesh_case_full(runner: &mut Runner, case: &Case, md: &mut Md) -> Result<(), S
         }
         None => text += "No coarser mesh comes within 1 % of the finest one. ",
     }
+    text += &needed_mesh(&runs, &steps, case);
     text += "A difference to the finest mesh measures convergence, not the error to the exact solution: the \
              finest mesh's own error is not known from these runs (see docs/performance.md for a finer reference).";
     md.line(&text);
     md.blank();
     Ok(())
+}
+
+/// Which mesh the paper curve needs: the coarser mesh of the first pair of successive meshes that
+/// agree within [`AGREE_PCT`] over the whole span (the study stops there), or that none did.
+fn needed_mesh(runs: &[MeshRun], steps: &[Option<Difference>], case: &Case) -> String {
+    let label = |m| mesh_label(m, case.per_facet);
+    // How long the finest pair agrees within AGREE_PCT: a history that converges over its first
+    // part and departs after an event says where the meshes start to matter.
+    let until = match (runs, steps.iter().rev().flatten().next()) {
+        ([.., coarse, fine], Some(d)) => {
+            match numerics::first_departure(&coarse.t, &coarse.y, &fine.t, &fine.y, AGREE_PCT / 100.0 * d.range) {
+                Some(t) => format!(
+                    "{} and {} agree within {} of the range up to t = {t:.3} s. ",
+                    label(coarse.mesh),
+                    label(fine.mesh),
+                    fmt_pct(AGREE_PCT)
+                ),
+                None => String::new(),
+            }
+        }
+        _ => String::new(),
+    };
+    let agreed =
+        steps.iter().enumerate().find_map(|(i, d)| d.as_ref().filter(|d| d.max_pct() <= AGREE_PCT).map(|d| (i, d)));
+    let verdict = match agreed {
+        Some((i, d)) => format!(
+            "Successive meshes first agree within {} at {} against {} ({} max over the whole span), so the \
+             paper curve needs {} ({} per simulated second). ",
+            fmt_pct(AGREE_PCT),
+            label(runs[i].mesh),
+            label(runs[i + 1].mesh),
+            fmt_pct(d.max_pct()),
+            label(runs[i].mesh),
+            fmt_s(runs[i].run.wall_time() / runs[i].run.summary.final_time)
+        ),
+        None => {
+            let successive: Vec<f64> = steps.iter().flatten().map(Difference::max_pct).collect();
+            let factors = numerics::factors(&successive);
+            let stalled = factors.last().is_some_and(|f| *f < 1.25);
+            format!(
+                "No two successive meshes up to {} agree within {} over the whole span (successive differences {}; \
+                 factors {}){}, so the paper curve needs a mesh finer than {}. ",
+                label(runs[runs.len() - 1].mesh),
+                fmt_pct(AGREE_PCT),
+                successive.iter().map(|x| fmt_pct(*x)).collect::<Vec<_>>().join(", "),
+                factors.iter().map(|x| format!("{x:.2}")).collect::<Vec<_>>().join(", "),
+                if stalled { ": the last refinement no longer shrinks the difference" } else { "" },
+                label(runs[runs.len().saturating_sub(2)].mesh)
+            )
+        }
+    };
+    verdict + &until
 }
 
 // ---------------------------------------------------------------------------------------------

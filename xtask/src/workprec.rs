@@ -143,6 +143,8 @@ fn wp_cases(quick: bool) -> Vec<WpCase> {
             accuracies: vec![0.01],
         }];
     }
+    // Every base setting is the scenes' default, modified Newton (docs/solver.md); the Newton curve
+    // adds full Newton.
     let modified = |s: Setting| Setting { newton: "modified", ..s };
     vec![
         WpCase {
@@ -155,7 +157,7 @@ fn wp_cases(quick: bool) -> Vec<WpCase> {
             reference: modified(reference([16, 16], 0.25e-3)),
             base: modified(base([8, 8], 1e-3)),
             meshes: vec![[2, 2], [4, 4], [8, 8], [12, 12]],
-            dts: vec![4e-3, 2e-3, 1e-3, 0.5e-3],
+            dts: vec![8e-3, 4e-3, 2e-3, 1e-3, 0.5e-3],
             rhos: vec![0.0, 0.5, 0.8, 0.95],
             accuracies: ACCURACIES.to_vec(),
         },
@@ -167,9 +169,9 @@ fn wp_cases(quick: bool) -> Vec<WpCase> {
             per_facet: true,
             duration: 0.04,
             reference: reference([8, 4], 0.025e-3),
-            base: base([4, 4], 0.1e-3),
+            base: modified(base([4, 4], 0.1e-3)),
             meshes: vec![[2, 2], [4, 2], [4, 4], [8, 4]],
-            dts: vec![0.4e-3, 0.2e-3, 0.1e-3, 0.05e-3],
+            dts: vec![1.6e-3, 0.8e-3, 0.4e-3, 0.2e-3, 0.1e-3, 0.05e-3],
             rhos: vec![0.0, 0.5, 0.8, 0.95],
             accuracies: ACCURACIES.to_vec(),
         },
@@ -181,9 +183,9 @@ fn wp_cases(quick: bool) -> Vec<WpCase> {
             per_facet: true,
             duration: 0.01,
             reference: reference([4, 4], 0.025e-3),
-            base: base([2, 2], 0.1e-3),
+            base: modified(base([2, 2], 0.1e-3)),
             meshes: vec![[1, 1], [2, 2], [3, 3], [4, 4]],
-            dts: vec![0.4e-3, 0.2e-3, 0.1e-3, 0.05e-3],
+            dts: vec![1.6e-3, 0.8e-3, 0.4e-3, 0.2e-3, 0.1e-3, 0.05e-3],
             rhos: vec![0.0, 0.5, 0.8, 0.95],
             accuracies: ACCURACIES.to_vec(),
         },

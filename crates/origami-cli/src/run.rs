@@ -1,5 +1,5 @@
 //! `origami run`: the CLI's side of a run — signals, the progress bar, summary.json and the final
-//! line; the run itself is `origami_run::run`.
+//! line; the run itself is `origami_run::run_on_pool`.
 
 use crate::{CliError, RunArgs};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
