@@ -136,8 +136,7 @@ fn compare(runner: &mut Runner, md: &mut Md) -> Result<bool, String> {
     let ok = rigid < RIGIDITY_LIMIT;
     md.line(&format!(
         "Rigidity: the distances between the body probes (joint, centre, bottom) change by at most {rigid:.1e} of \
-         themselves ({}; limit {RIGIDITY_LIMIT:.0e}). Runs: point mass {} steps in {}, rigid body {} steps in {} \
-         (machine loaded).",
+         themselves ({}; limit {RIGIDITY_LIMIT:.0e}). Runs: point mass {} steps in {}, rigid body {} steps in {}.",
         if ok { "ok" } else { "FAILED" },
         point.summary.accepted_steps,
         fmt_s(point.wall_time()),

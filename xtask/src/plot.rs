@@ -65,6 +65,26 @@ fn color(i: usize) -> RGBColor {
     C[i % C.len()]
 }
 
+/// An axis label with at most three significant digits, without the binary rounding residue a
+/// log axis' key points carry (`0.30000000000000004`); very small or large values in `1e-5` form.
+fn tick_label(v: &f64) -> String {
+    let v = *v;
+    if v == 0.0 || !v.is_finite() {
+        return format!("{v}");
+    }
+    let magnitude = v.abs().log10().floor() as i32;
+    if !(-4..=5).contains(&magnitude) {
+        return format!("{v:.0e}");
+    }
+    let decimals = (2 - magnitude).max(0) as usize;
+    let text = format!("{v:.decimals$}");
+    if text.contains('.') {
+        text.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        text
+    }
+}
+
 fn bounds(series: &[Series], log_x: bool, log_y: bool) -> ((f64, f64), (f64, f64)) {
     let ok = |v: f64, log: bool| v.is_finite() && (!log || v > 0.0);
     let (mut x0, mut x1, mut y0, mut y1) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
@@ -116,7 +136,12 @@ where
                 let mut mesh = ctx.configure_mesh();
                 mesh.light_line_style(RGBColor(235, 235, 235));
                 if text {
-                    mesh.x_desc(chart.x_label).y_desc(chart.y_label).label_style(("sans-serif", 15));
+                    mesh.x_desc(chart.x_label)
+                        .y_desc(chart.y_label)
+                        .label_style(("sans-serif", 15))
+                        .x_label_formatter(&tick_label)
+                        .y_label_formatter(&tick_label)
+                        .x_labels(8);
                 } else {
                     mesh.disable_x_axis().disable_y_axis();
                 }
@@ -308,6 +333,26 @@ pub fn snapshots(stem: &Path, title: &str, frames: &[Frame], view: View) -> Resu
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn tick_labels_have_three_significant_digits_and_no_rounding_residue() {
+        let cases = [
+            (0.30000000000000004, "0.3"),
+            (0.7000000000000001, "0.7"),
+            (1.0, "1"),
+            (2.5, "2.5"),
+            (12.345, "12.3"),
+            (1500.0, "1500"),
+            (0.001, "0.001"),
+            (0.00123456, "0.00123"),
+            (1e-6, "1e-6"),
+            (-0.25, "-0.25"),
+            (0.0, "0"),
+        ];
+        for (v, want) in cases {
+            assert_eq!(tick_label(&v), want, "{v}");
+        }
+    }
 
     #[test]
     fn figures_render_to_files() {
