@@ -145,14 +145,17 @@ impl Stepper<'_> {
 /// Miura-ori paper scene's first 0.15 s from 13.05–13.80 s to 11.62–12.10 s (docs/performance.md).
 ///
 /// The observer is called on the worker, so it must be [`Send`]. Use [`run`] when it has to run
-/// on the calling thread (an interpreter's signal checks), and when the caller already runs on a
-/// rayon worker (a sweep's pool), where [`run`] does the same. If the pool cannot be created
-/// (no threads available), this is [`run`].
+/// on the calling thread (an interpreter's signal checks). Called on a rayon worker already (a
+/// sweep's pool), this is [`run`] there, without a pool of its own that would add threads to the
+/// sweep's; so it is when the pool cannot be created (no threads available).
 pub fn run_on_pool(
     built: &Arc<BuiltScene>,
     options: &RunOptions,
     observer: &mut (dyn Observer + Send),
 ) -> Result<RunSummary> {
+    if rayon::current_thread_index().is_some() {
+        return run(built, options, observer);
+    }
     match rayon::ThreadPoolBuilder::new().build() {
         Ok(pool) => pool.install(|| run(built, options, observer)),
         Err(_) => run(built, options, observer),

@@ -12,6 +12,8 @@ struct States {
     q: Vec<Vec<f64>>,
     v: Vec<Vec<f64>>,
     workers: Vec<Option<usize>>,
+    /// Threads of the pool each state was observed in.
+    threads: Vec<usize>,
 }
 
 impl Observer for States {
@@ -19,6 +21,7 @@ impl Observer for States {
         self.q.push(q.to_vec());
         self.v.push(v.to_vec());
         self.workers.push(rayon::current_thread_index());
+        self.threads.push(rayon::current_num_threads());
     }
 }
 
@@ -41,6 +44,17 @@ fn fold(name: &str, on_pool: bool) -> States {
     assert_eq!(summary.status, RunStatus::Completed, "{:?}", summary.failure);
     assert_eq!(summary.accepted_steps, 100);
     states
+}
+
+#[test]
+fn on_a_worker_already_it_runs_there_without_a_pool_of_its_own() {
+    let outer = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
+    let (states, pool_threads) = outer.install(|| (fold("run-on-outer-pool", true), rayon::current_num_threads()));
+    assert_eq!(pool_threads, 1);
+    // A pool of its own would observe on its worker 0 or 1 of `available_parallelism` threads; on
+    // the outer pool's single worker every state is observed on worker 0 of a 1-thread pool.
+    assert!(states.workers.iter().all(|w| *w == Some(0)));
+    assert!(states.threads.iter().all(|n| *n == 1), "observed on the outer 1-thread pool");
 }
 
 #[test]
