@@ -16,6 +16,9 @@ use toml::Value;
 /// A mesh study refines until two successive meshes agree this well (max norm over the whole
 /// span, % of the finer history's range; issue #11 item 9).
 pub(super) const AGREE_PCT: f64 = 1.0;
+/// The reading calls a refinement stalled when it shrinks the successive difference by less than
+/// this factor (a converging discretisation of order ≥ 1 shrinks it by about 2 per halving).
+const STALL_FACTOR: f64 = 1.25;
 
 struct MeshRun {
     mesh: [i64; 2],
@@ -238,7 +241,7 @@ fn needed_mesh(runs: &[MeshRun], steps: &[Option<Difference>], case: &Case) -> S
         None => {
             let successive: Vec<f64> = steps.iter().flatten().map(Difference::max_pct).collect();
             let factors = numerics::factors(&successive);
-            let stalled = factors.last().is_some_and(|f| *f < 1.25);
+            let stalled = factors.last().is_some_and(|f| *f < STALL_FACTOR);
             format!(
                 "No two successive meshes up to {} agree within {} over the whole span (successive differences {}; \
                  factors {}){}, so the paper curve needs a mesh finer than {}. ",

@@ -140,9 +140,8 @@ impl Stepper<'_> {
 /// threads while the caller sleeps until they finish, which costs thread wake-ups on each of the
 /// run's thousands of residuals. From a worker, the evaluation is a fork–join with the other
 /// workers, and the worker does its own share. The results are bitwise the same (the scatter is
-/// serial and in element order either way). On the README main job (375 DOF, 32 plates, 2 cores)
-/// this took the run from 6.98–7.70 s to 5.31–5.41 s, interleaved in one session; on the
-/// Miura-ori paper scene's first 0.15 s from 13.05–13.80 s to 11.62–12.10 s (docs/performance.md).
+/// serial and in element order either way); docs/performance.md ("The run on a rayon worker")
+/// has the measured gain.
 ///
 /// The observer is called on the worker, so it must be [`Send`]. Use [`run`] when it has to run
 /// on the calling thread (an interpreter's signal checks). Called on a rayon worker already (a

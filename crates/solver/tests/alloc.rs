@@ -146,7 +146,8 @@ fn corotated_newton_loop_does_not_allocate() {
     sys.corotation = Some(corotation);
     let mut int = GeneralizedAlpha::new(&sys, 0.8, GeneralizedAlphaForm::ArnoldBruls, opts).unwrap();
     check(&mut int, &mut sys, "corotated modified Newton");
-    // Held solves took place (the corotated path ran), not only fresh factorizations.
+    // Held solves took place, not only fresh factorizations: with a corotation every held solve of
+    // this scheme is corotated (newton.rs, solve_increment), so the corotated path ran.
     let c = int.counters();
     assert!(
         c.factorizations < c.newton_iterations,
